@@ -1,0 +1,203 @@
+ACLOCAL_AMFLAGS = -I m4
+
+AM_CPPFLAGS = -I$(top_srcdir)/include -DBMC_PKGDATADIR='"$(pkgdatadir)"' \
+	-DBMC_SRCDATADIR='"$(abs_top_srcdir)/share/balloonmc"'
+AM_CFLAGS = -std=gnu11 -pthread $(WARN_CFLAGS) $(SAN_CFLAGS) \
+	$(GSL_CFLAGS) $(ECCODES_CFLAGS) $(CURL_CFLAGS) $(INIH_CFLAGS) $(JSONC_CFLAGS)
+AM_LDFLAGS = -pthread $(SAN_LDFLAGS)
+CORE_LIBS = libballoonmc.a $(GSL_LIBS) $(ECCODES_LIBS) $(CURL_LIBS) $(INIH_LIBS) $(JSONC_LIBS) -lm
+
+# The core library: no ncurses, no terminal output.
+noinst_LIBRARIES = libballoonmc.a
+libballoonmc_a_SOURCES = \
+	src/core/cause.c \
+	src/core/timeutil.c \
+	src/core/geo.c \
+	src/core/atmosphere.c \
+	src/core/mission.c \
+	src/core/envelope.c \
+	src/core/solar.c \
+	src/core/thermal.c \
+	src/core/flight.c \
+	src/core/kinematic.c \
+	src/core/weather.c \
+	src/core/weather_grid.c \
+	src/core/wind_perturb.c \
+	src/core/sampling.c \
+	src/core/ensemble.c \
+	src/core/stats.c \
+	src/core/sensitivity.c \
+	src/core/zones.c \
+	src/core/scan.c \
+	src/io/atomic_file.c \
+	src/io/json_writer.c \
+	src/io/grib.c \
+	src/io/fetch.c \
+	src/io/report.c \
+	src/io/csv_writer.c \
+	src/io/kml_writer.c \
+	src/io/geojson_writer.c \
+	src/io/grib.h
+
+pkginclude_HEADERS =
+noinst_HEADERS = \
+	include/balloonmc/balloonmc.h \
+	include/balloonmc/cause.h \
+	include/balloonmc/constants.h \
+	include/balloonmc/timeutil.h \
+	include/balloonmc/geo.h \
+	include/balloonmc/atmosphere.h \
+	include/balloonmc/mission.h \
+	include/balloonmc/envelope.h \
+	include/balloonmc/solar.h \
+	include/balloonmc/thermal.h \
+	include/balloonmc/flight.h \
+	include/balloonmc/weather.h \
+	include/balloonmc/sampling.h \
+	include/balloonmc/ensemble.h \
+	include/balloonmc/stats.h \
+	include/balloonmc/sensitivity.h \
+	include/balloonmc/zones.h \
+	include/balloonmc/scan.h \
+	include/balloonmc/atomic_file.h \
+	include/balloonmc/json_writer.h \
+	include/balloonmc/fetch.h \
+	include/balloonmc/writers.h \
+	src/cli/cli.h \
+	src/tui/tui.h
+
+bin_PROGRAMS = balloonmc
+balloonmc_SOURCES = \
+	src/cli/main.c \
+	src/cli/cli_common.c \
+	src/cli/cmd_design.c \
+	src/cli/cmd_fly.c \
+	src/cli/cmd_run.c \
+	src/cli/cmd_sensitivity.c \
+	src/cli/cmd_scan.c \
+	src/cli/cmd_wind.c \
+	src/cli/cmd_fetch.c \
+	src/cli/cmd_bench.c \
+	src/tui/app.c \
+	src/tui/colors.c \
+	src/tui/map.c \
+	src/tui/histogram.c \
+	src/tui/table.c \
+	src/tui/form.c \
+	src/tui/progress.c \
+	src/tui/views.c \
+	src/tui/plot.c
+balloonmc_CFLAGS = $(AM_CFLAGS) $(NCURSES_CFLAGS)
+balloonmc_LDADD = $(CORE_LIBS) $(NCURSES_LIBS)
+
+# Data: the shipped missions, the real GFS sample, the example zones.
+missionsdir = $(pkgdatadir)/missions
+dist_missions_DATA = \
+	share/balloonmc/missions/default.ini \
+	share/balloonmc/missions/table1.ini
+weatherdir = $(pkgdatadir)/weather
+dist_weather_DATA = share/balloonmc/weather/gfs.20111008.t00z.2p5deg.f072.grib2
+zonesdir = $(pkgdatadir)/zones
+dist_zones_DATA = share/balloonmc/zones/korea-example.geojson
+
+dist_man_MANS = man/balloonmc.1 man/balloonmc-mission.5
+
+# Tests: one Check program per module, shell tests for the CLI and the TUI.
+UNIT_TESTS = \
+	tests/test_atmosphere \
+	tests/test_mission \
+	tests/test_envelope \
+	tests/test_geo \
+	tests/test_solar \
+	tests/test_thermal \
+	tests/test_flight \
+	tests/test_weather \
+	tests/test_grib \
+	tests/test_fetch \
+	tests/test_sampling \
+	tests/test_ensemble \
+	tests/test_stats \
+	tests/test_sensitivity \
+	tests/test_zones \
+	tests/test_scan
+
+SHELL_TESTS = \
+	tests/cli/design.sh \
+	tests/cli/mission_errors.sh \
+	tests/cli/fly.sh \
+	tests/cli/wind.sh \
+	tests/cli/run.sh \
+	tests/cli/sensitivity.sh \
+	tests/cli/scan.sh \
+	tests/cli/fetch.sh \
+	tests/cli/outputs.sh \
+	tests/cli/tui.sh
+
+check_PROGRAMS = $(UNIT_TESTS)
+TESTS = $(UNIT_TESTS) $(SHELL_TESTS)
+TEST_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS) -DBMC_TESTDATADIR='"$(abs_top_srcdir)/tests/data"'
+TEST_LIBS = $(CORE_LIBS) $(CHECK_LIBS)
+AM_TESTS_ENVIRONMENT = \
+	BMC_BIN='$(abs_top_builddir)/balloonmc'; export BMC_BIN; \
+	BMC_SRCDIR='$(abs_top_srcdir)'; export BMC_SRCDIR; \
+	BMC_BUILDDIR='$(abs_top_builddir)'; export BMC_BUILDDIR; \
+	PYTHON3='$(PYTHON3)'; export PYTHON3; \
+	TMUX_BIN='$(TMUX)'; export TMUX_BIN; \
+	CK_FORK=yes; export CK_FORK;
+
+tests_test_atmosphere_SOURCES = tests/test_atmosphere.c
+tests_test_atmosphere_CFLAGS = $(TEST_CFLAGS)
+tests_test_atmosphere_LDADD = $(TEST_LIBS)
+tests_test_mission_SOURCES = tests/test_mission.c
+tests_test_mission_CFLAGS = $(TEST_CFLAGS)
+tests_test_mission_LDADD = $(TEST_LIBS)
+tests_test_envelope_SOURCES = tests/test_envelope.c
+tests_test_envelope_CFLAGS = $(TEST_CFLAGS)
+tests_test_envelope_LDADD = $(TEST_LIBS)
+tests_test_geo_SOURCES = tests/test_geo.c
+tests_test_geo_CFLAGS = $(TEST_CFLAGS)
+tests_test_geo_LDADD = $(TEST_LIBS)
+tests_test_solar_SOURCES = tests/test_solar.c
+tests_test_solar_CFLAGS = $(TEST_CFLAGS)
+tests_test_solar_LDADD = $(TEST_LIBS)
+tests_test_thermal_SOURCES = tests/test_thermal.c
+tests_test_thermal_CFLAGS = $(TEST_CFLAGS)
+tests_test_thermal_LDADD = $(TEST_LIBS)
+tests_test_flight_SOURCES = tests/test_flight.c
+tests_test_flight_CFLAGS = $(TEST_CFLAGS)
+tests_test_flight_LDADD = $(TEST_LIBS)
+tests_test_weather_SOURCES = tests/test_weather.c
+tests_test_weather_CFLAGS = $(TEST_CFLAGS)
+tests_test_weather_LDADD = $(TEST_LIBS)
+tests_test_grib_SOURCES = tests/test_grib.c
+tests_test_grib_CFLAGS = $(TEST_CFLAGS)
+tests_test_grib_LDADD = $(TEST_LIBS)
+tests_test_fetch_SOURCES = tests/test_fetch.c
+tests_test_fetch_CFLAGS = $(TEST_CFLAGS)
+tests_test_fetch_LDADD = $(TEST_LIBS)
+tests_test_sampling_SOURCES = tests/test_sampling.c
+tests_test_sampling_CFLAGS = $(TEST_CFLAGS)
+tests_test_sampling_LDADD = $(TEST_LIBS)
+tests_test_ensemble_SOURCES = tests/test_ensemble.c
+tests_test_ensemble_CFLAGS = $(TEST_CFLAGS)
+tests_test_ensemble_LDADD = $(TEST_LIBS)
+tests_test_stats_SOURCES = tests/test_stats.c
+tests_test_stats_CFLAGS = $(TEST_CFLAGS)
+tests_test_stats_LDADD = $(TEST_LIBS)
+tests_test_sensitivity_SOURCES = tests/test_sensitivity.c
+tests_test_sensitivity_CFLAGS = $(TEST_CFLAGS)
+tests_test_sensitivity_LDADD = $(TEST_LIBS)
+tests_test_zones_SOURCES = tests/test_zones.c
+tests_test_zones_CFLAGS = $(TEST_CFLAGS)
+tests_test_zones_LDADD = $(TEST_LIBS)
+tests_test_scan_SOURCES = tests/test_scan.c
+tests_test_scan_CFLAGS = $(TEST_CFLAGS)
+tests_test_scan_LDADD = $(TEST_LIBS)
+
+EXTRA_DIST = $(SHELL_TESTS) tests/cli/lib.sh tests/data .ci/run README.md
+
+# The benchmark: members per second of the default mission at full physics.
+bench: balloonmc
+	./balloonmc bench
+
+.PHONY: bench

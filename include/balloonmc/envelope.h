@@ -1,0 +1,52 @@
+/* The natural-shape (Yajima Sigma-shape) zero-pressure envelope: design and partly inflated geometry. */
+#ifndef BMC_ENVELOPE_H
+#define BMC_ENVELOPE_H
+
+#define BMC_ENVELOPE_PROFILE_N 121
+
+struct bmc_envelope_spec {
+	double payload_mass_kg;   /* suspended mass (parachute and payload) */
+	double film_thickness_m;
+	double film_density_kgm3;
+	double target_altitude_m; /* float altitude, geometric */
+	double free_lift;         /* fraction of the gross weight */
+	double gas_constant;      /* R of the lifting gas, J/(kg K) */
+};
+
+struct bmc_envelope {
+	double volume_m3;         /* maximum (design) volume */
+	double surface_area_m2;
+	double envelope_mass_kg;
+	double gas_mass_kg;       /* at launch, for the free lift */
+	double total_mass_kg;     /* payload + envelope + gas */
+	double gross_mass_kg;     /* payload + envelope */
+	double max_radius_m;
+	double height_m;
+	double gore_length_m;
+	double sigma;             /* Sigma_e of eq. (1) */
+	double theta0_deg;        /* angle of the film from the axis at the base */
+	double lambda_m;          /* (F / b)^(1/3) of eq. (A7) */
+	int profile_n;
+	double profile_r_m[BMC_ENVELOPE_PROFILE_N]; /* shape r(z) from base to apex */
+	double profile_z_m[BMC_ENVELOPE_PROFILE_N];
+};
+
+/* Solves eqs. (1)-(2) by shooting on (l_s, theta0) and fills env. */
+int bmc_envelope_design(const struct bmc_envelope_spec *spec, struct bmc_envelope *env, char **cause);
+/* Helium mass whose net lift is (1 + free_lift) times the gross weight: rho_air/rho_gas = R_gas/R_air. */
+double bmc_envelope_gas_mass(double gross_mass_kg, double free_lift, double gas_constant);
+
+/* The partly inflated bubble that holds a gas volume, for drag, radiation and convection. */
+struct bmc_envelope_geometry {
+	double volume_m3;
+	double max_radius_m;
+	double top_area_m2;       /* pi r_max^2, the drag reference area */
+	double surface_area_m2;   /* bubble surface */
+	double effective_area_m2; /* convective area of the bubble and the folded film */
+};
+
+/* Geometry at gas volume v_m3, for an envelope whose maximum volume is env->volume_m3 * volume_factor. */
+void bmc_envelope_geometry(const struct bmc_envelope *env, double volume_factor, double v_m3,
+			   struct bmc_envelope_geometry *g);
+
+#endif

@@ -1,0 +1,62 @@
+/* The launch-window scan: a deterministic flight (and optionally a small ensemble) for each launch
+ * time in [from, to] every step, with landing, excursion, land/sea, zone risk and pass/fail. */
+#ifndef BMC_SCAN_H
+#define BMC_SCAN_H
+
+#include "balloonmc/ensemble.h"
+#include "balloonmc/mission.h"
+#include "balloonmc/weather.h"
+#include "balloonmc/zones.h"
+
+#define BMC_SCAN_MAX_ROWS 10000
+#define BMC_SCAN_REASON_LEN 512
+
+struct bmc_scan_spec {
+	const struct bmc_mission *mission; /* launch.time is replaced per row; everything else kept */
+	const bmc_weather *weather;
+	const bmc_zones *zones;  /* may be NULL */
+	double t_from, t_to;     /* launch times, seconds since the epoch */
+	double step_s;           /* > 0 */
+	int members;             /* ensemble members per launch time; 0: deterministic only */
+	int overflight_sample;   /* members re-flown with a track per launch time for p_overflight;
+				    <0: min(members, 100); 0: none */
+	int threads;             /* 0: the number of cores */
+	volatile int *cancel;    /* may be NULL */
+	void (*progress)(void *user, int done, int total); /* after each launch time; may be NULL */
+	void *progress_user;
+};
+
+struct bmc_scan_row {
+	double launch_time;      /* seconds since the epoch */
+	int flew;                /* 1 when the deterministic flight landed */
+	int end;                 /* enum bmc_flight_end (valid when a flight was tried) */
+	double landing_lat, landing_lon, landing_time_s;
+	double distance_km, bearing_deg; /* from the launch site, geodesic */
+	double max_north_deg, max_south_deg; /* largest latitude excursion north / south of the site */
+	double max_altitude_m;
+	double land_fraction;    /* at the landing point; -1 when the weather has no land mask */
+	int land;                /* 1 land, 0 sea, -1 unknown */
+	int members, failed;     /* ensemble members flown and those that did not land */
+	struct bmc_zone_risk *zone; /* bmc_zones_count(zones) entries */
+	int pass;
+	char reason[BMC_SCAN_REASON_LEN]; /* why it fails ("" when it passes) */
+};
+
+struct bmc_scan {
+	int nrows, nzones;
+	struct bmc_scan_row *rows;
+	struct bmc_zone_risk *pool; /* nrows * nzones */
+	int passed;              /* rows that pass */
+	int flown;               /* rows whose deterministic flight landed */
+	char warning[BMC_SCAN_REASON_LEN]; /* e.g. a single-time field used as steady ("" if none) */
+	double elapsed_s;
+};
+
+/* The number of launch times in [from, to] every step (from, from+step, ... <= to + 1 s), or -1. */
+int bmc_scan_count(double t_from, double t_to, double step_s);
+/* Runs the scan into out (freed with bmc_scan_clear). BMC_EINPUT for a bad range or zone set; a
+ * launch time that cannot be flown fails its row with a reason, not the scan. */
+int bmc_scan_run(const struct bmc_scan_spec *spec, struct bmc_scan *out, char **cause);
+void bmc_scan_clear(struct bmc_scan *s);
+
+#endif

@@ -1,0 +1,83 @@
+/* The weather model: standard atmosphere, uniform wind, or gridded GRIB2 forecasts, read once and
+ * shared read-only by every thread; per-member wind perturbations applied on the fly. */
+#ifndef BMC_WEATHER_H
+#define BMC_WEATHER_H
+
+#include <stdint.h>
+
+struct bmc_mission;
+
+typedef struct bmc_weather bmc_weather;
+typedef struct bmc_wind_pert bmc_wind_pert;
+
+/* The air at one point. */
+struct bmc_wx {
+	double u_ms;          /* east */
+	double v_ms;          /* north */
+	double w_ms;          /* up */
+	double temperature_k;
+	double pressure_pa;
+	double density_kgm3;
+};
+
+/* A per-flight cache of grid indices so consecutive samples skip the searches; zero it to start. */
+struct bmc_wx_cursor {
+	int ilat, ilon, itime, ilev_lo, ilev_hi, member;
+	int valid;
+};
+
+/* What the data cover. */
+struct bmc_wx_extent {
+	int gridded;          /* 0 for standard/uniform */
+	double lat_min, lat_max, lon_min, lon_max; /* lon in the data's convention */
+	int global_lon;       /* 1 when the grid wraps around in longitude */
+	double time_min, time_max; /* valid times, seconds since the epoch */
+	int ntimes, nlevels, nmembers;
+	double top_pa;        /* lowest pressure level */
+	int has_orography, has_land_mask, has_w;
+};
+
+bmc_weather *bmc_weather_standard_alloc(void);
+bmc_weather *bmc_weather_uniform_alloc(double wind_east_ms, double wind_north_ms);
+/* Reads GRIB2 files (eccodes, one thread) into plain arrays. */
+int bmc_weather_grib_alloc(const char *const *files, int nfiles, bmc_weather **out, char **cause);
+/* The weather a mission names. */
+int bmc_weather_from_mission(const struct bmc_mission *m, bmc_weather **out, char **cause);
+void bmc_weather_free(bmc_weather *w);
+
+/* Samples the air at (lat, lon, geometric z, t). pert may be NULL. Returns BMC_OK, or BMC_EFAIL when
+ * the point is outside the data (never NaN). Allocates nothing. */
+int bmc_weather_sample(const bmc_weather *w, const bmc_wind_pert *pert, struct bmc_wx_cursor *cur,
+		       double lat, double lon, double z_m, double t, struct bmc_wx *out);
+/* Ground height (m, geometric) and land fraction (0..1, or -1 when the data have no land mask). */
+int bmc_weather_ground(const bmc_weather *w, double lat, double lon, double *ground_m,
+		       double *land_fraction);
+/* Checks that a launch point and time are inside the data; fills a sentence otherwise. */
+int bmc_weather_check_launch(const bmc_weather *w, double lat, double lon, double t, char **cause);
+void bmc_weather_extent(const bmc_weather *w, struct bmc_wx_extent *e);
+/* A warning about the data for the user (e.g. a single valid time used as a steady field), or NULL. */
+const char *bmc_weather_warning(const bmc_weather *w, double t_from, double t_to, double max_gap_h);
+/* A sentence saying why (lat, lon, z, t) could not be sampled. */
+void bmc_weather_explain(const bmc_weather *w, double lat, double lon, double z_m, double t,
+			 char **cause);
+
+/* Wind perturbation modes (see balloonmc-mission(5), [uncertainty] wind). */
+struct bmc_wind_pert_spec {
+	int mode;             /* enum bmc_wind_mode */
+	double fraction;      /* paper: Uniform(-f, f) times the level's max |u| or |v| in the box */
+	double box[4];        /* south, north, west, east */
+	double sd_ms;         /* correlated */
+	double length_km;
+	double height_m;
+};
+
+/* A per-thread workspace holding one member's perturbation table. */
+int bmc_wind_pert_alloc(const bmc_weather *w, const struct bmc_wind_pert_spec *spec,
+			bmc_wind_pert **out, char **cause);
+/* Draws member's perturbation; it depends only on (seed, member). */
+int bmc_wind_pert_draw(bmc_wind_pert *p, uint64_t seed, uint64_t member);
+/* The weather member a draw picked (ensemble mode), else 0. */
+int bmc_wind_pert_member(const bmc_wind_pert *p);
+void bmc_wind_pert_free(bmc_wind_pert *p);
+
+#endif

@@ -1,0 +1,45 @@
+/* The command line: one function per subcommand and the options they share. */
+#ifndef BMC_CLI_H
+#define BMC_CLI_H
+
+#include "balloonmc/mission.h"
+
+#define BMC_CLI_MAX_SET 128
+
+/* Options every command takes: -m FILE, --set section.key=value, --json. */
+struct bmc_cli_common {
+	const char *mission;     /* NULL: the shipped default mission */
+	const char *sets[BMC_CLI_MAX_SET];
+	int nsets;
+	int json;
+};
+
+/* If argv[*i] is a common option (-m/--mission, --set, --json), consumes it (and its value) and
+ * returns 1; returns 0 when it is not one; returns -1 after printing a usage error. */
+int bmc_cli_common_option(struct bmc_cli_common *c, int argc, char **argv, int *i);
+/* Loads the mission of c; prints the error and returns the exit status (2) on failure, else 0. */
+int bmc_cli_load_mission(const struct bmc_cli_common *c, struct bmc_mission *m);
+/* Prints "balloonmc CMD: message" on stderr. */
+void bmc_cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Parses a whole-string number; returns 0 on success. */
+int bmc_cli_parse_double(const char *s, double *v);
+int bmc_cli_parse_int(const char *s, long *v);
+/* The value of an option that takes one: argv[++*i], or an error (NULL) when missing. */
+const char *bmc_cli_value(const char *cmd, int argc, char **argv, int *i);
+/* 1 when stderr is a terminal (progress meters are shown only then). */
+int bmc_cli_stderr_is_tty(void);
+/* Installs SIGINT/SIGTERM handlers that set bmc_cli_interrupted. */
+void bmc_cli_catch_signals(void);
+extern volatile int bmc_cli_interrupted;
+
+int bmc_cmd_design(int argc, char **argv);
+int bmc_cmd_fly(int argc, char **argv);
+int bmc_cmd_run(int argc, char **argv);
+int bmc_cmd_sensitivity(int argc, char **argv);
+int bmc_cmd_scan(int argc, char **argv);
+int bmc_cmd_wind(int argc, char **argv);
+int bmc_cmd_fetch(int argc, char **argv);
+int bmc_cmd_bench(int argc, char **argv);
+int bmc_cmd_tui(int argc, char **argv);
+
+#endif

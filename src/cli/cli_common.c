@@ -1,0 +1,139 @@
+#include "config.h"
+
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "balloonmc/cause.h"
+#include "cli.h"
+
+volatile int bmc_cli_interrupted;
+
+void
+bmc_cli_error(const char *cmd, const char *fmt, ...)
+{
+	va_list ap;
+
+	fprintf(stderr, "balloonmc %s: ", cmd);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+}
+
+const char *
+bmc_cli_value(const char *cmd, int argc, char **argv, int *i)
+{
+	if (*i + 1 >= argc) {
+		bmc_cli_error(cmd, "the option %s needs a value.", argv[*i]);
+		return NULL;
+	}
+	return argv[++*i];
+}
+
+int
+bmc_cli_common_option(struct bmc_cli_common *c, int argc, char **argv, int *i)
+{
+	const char *a = argv[*i], *v;
+
+	if (strcmp(a, "-m") == 0 || strcmp(a, "--mission") == 0) {
+		if ((v = bmc_cli_value(argv[0], argc, argv, i)) == NULL)
+			return -1;
+		c->mission = v;
+		return 1;
+	}
+	if (strncmp(a, "--mission=", 10) == 0) {
+		c->mission = a + 10;
+		return 1;
+	}
+	if (strcmp(a, "--set") == 0 || strncmp(a, "--set=", 6) == 0) {
+		if (a[5] == '=')
+			v = a + 6;
+		else if ((v = bmc_cli_value(argv[0], argc, argv, i)) == NULL)
+			return -1;
+		if (c->nsets == BMC_CLI_MAX_SET) {
+			bmc_cli_error(argv[0], "too many --set options (at most %d).", BMC_CLI_MAX_SET);
+			return -1;
+		}
+		c->sets[c->nsets++] = v;
+		return 1;
+	}
+	if (strcmp(a, "--json") == 0) {
+		c->json = 1;
+		return 1;
+	}
+	return 0;
+}
+
+int
+bmc_cli_load_mission(const struct bmc_cli_common *c, struct bmc_mission *m)
+{
+	char path[BMC_PATH_LEN];
+	char *cause = NULL;
+	int rc;
+
+	rc = bmc_mission_resolve(c->mission != NULL ? c->mission : "default", path, sizeof path,
+				 &cause);
+	if (rc == BMC_OK)
+		rc = bmc_mission_load(path, c->sets, c->nsets, m, &cause);
+	if (rc != BMC_OK) {
+		fprintf(stderr, "balloonmc: %s\n", cause != NULL ? cause : "cannot read the mission.");
+		free(cause);
+		return 2;
+	}
+	return 0;
+}
+
+int
+bmc_cli_parse_double(const char *s, double *v)
+{
+	char *end;
+
+	errno = 0;
+	*v = strtod(s, &end);
+	if (end == s || *end != '\0' || errno != 0 || !isfinite(*v))
+		return -1;
+	return 0;
+}
+
+int
+bmc_cli_parse_int(const char *s, long *v)
+{
+	char *end;
+
+	errno = 0;
+	*v = strtol(s, &end, 10);
+	if (end == s || *end != '\0' || errno != 0)
+		return -1;
+	return 0;
+}
+
+int
+bmc_cli_stderr_is_tty(void)
+{
+	return isatty(STDERR_FILENO);
+}
+
+static void
+on_signal(int sig)
+{
+	(void)sig;
+	bmc_cli_interrupted = 1;
+}
+
+void
+bmc_cli_catch_signals(void)
+{
+	struct sigaction sa;
+
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = on_signal;
+	sigemptyset(&sa.sa_mask);
+	sigaction(SIGINT, &sa, NULL);
+	sigaction(SIGTERM, &sa, NULL);
+}

@@ -1,0 +1,14 @@
+#include "config.h"
+
+#include <stdio.h>
+
+#include "cli.h"
+
+int
+bmc_cmd_scan(int argc, char **argv)
+{
+	(void)argc;
+	(void)argv;
+	bmc_cli_error("scan", "this command is not built yet.");
+	return 2;
+}

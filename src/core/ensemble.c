@@ -1,0 +1,471 @@
+/* The Monte Carlo engine: members on a pool of POSIX threads, results in preallocated slots. */
+#include "config.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "balloonmc/cause.h"
+#include "balloonmc/constants.h"
+#include "balloonmc/ensemble.h"
+#include "balloonmc/geo.h"
+#include "balloonmc/sampling.h"
+
+#define CHUNK 8
+
+static const char *const source_names[] = { "lift", "drag", "wind", "volume" };
+
+const char *
+bmc_source_name(unsigned bit)
+{
+	int k;
+
+	for (k = 0; k < 4; k++)
+		if (bit == (1u << k))
+			return source_names[k];
+	return NULL;
+}
+
+int
+bmc_source_parse(const char *list, unsigned *bits, char **cause)
+{
+	const char *p = list, *e;
+	size_t len;
+	int k;
+
+	*bits = 0;
+	while (*p != '\0') {
+		e = strchr(p, ',');
+		len = e != NULL ? (size_t)(e - p) : strlen(p);
+		for (k = 0; k < 4; k++)
+			if (len == strlen(source_names[k]) && strncmp(p, source_names[k], len) == 0)
+				break;
+		if (k == 4) {
+			bmc_cause_set(cause, "'%.*s' is not an uncertainty source; the sources are lift, "
+				      "drag, wind and volume (comma-separated).", (int)len, p);
+			return BMC_EINPUT;
+		}
+		*bits |= 1u << k;
+		p += len;
+		if (*p == ',')
+			p++;
+	}
+	if (*bits == 0) {
+		bmc_cause_set(cause, "the list of sources is empty; name one or more of lift, drag, "
+			      "wind and volume.");
+		return BMC_EINPUT;
+	}
+	return BMC_OK;
+}
+
+int
+bmc_ensemble_default_threads(void)
+{
+	long n = sysconf(_SC_NPROCESSORS_ONLN);
+
+	return n >= 1 ? (int)n : 1;
+}
+
+uint64_t
+bmc_ensemble_wind_seed(uint64_t seed)
+{
+	return bmc_sampling_hash(seed, 0x77696e64ULL /* "wind" */, 0);
+}
+
+void
+bmc_ensemble_spec_from_mission(const struct bmc_mission *m, struct bmc_ensemble_spec *spec)
+{
+	const double *b = m->uncertainty.wind_box;
+
+	memset(spec, 0, sizeof *spec);
+	spec->setup.mission = m;
+	spec->setup.rtol_scale = 1.0;
+	spec->members = m->uncertainty.members;
+	spec->seed = m->uncertainty.seed;
+	spec->sources = m->uncertainty.sources;
+	spec->sampling = m->uncertainty.sampling;
+	spec->lift_sd = m->uncertainty.lift_sd;
+	spec->drag_sd = m->uncertainty.drag_sd;
+	spec->volume_sd = m->uncertainty.volume_sd;
+	spec->ballast_sd_kg = m->uncertainty.ballast_sd_kg;
+	spec->valve_rate_sd = m->uncertainty.valve_rate_sd;
+	spec->wind.mode = m->uncertainty.wind;
+	spec->wind.fraction = m->uncertainty.wind_fraction;
+	spec->wind.sd_ms = m->uncertainty.wind_sd_ms;
+	spec->wind.length_km = m->uncertainty.wind_length_km;
+	spec->wind.height_m = m->uncertainty.wind_height_m;
+	if (b[0] == 0.0 && b[1] == 0.0 && b[2] == 0.0 && b[3] == 0.0) {
+		/* The thesis's box (33-37 N, 122-132 E) around Goheung (34.6 N, 127.2 E). */
+		spec->wind.box[0] = m->launch.latitude - 2.0;
+		spec->wind.box[1] = m->launch.latitude + 2.0;
+		spec->wind.box[2] = m->launch.longitude - 5.0;
+		spec->wind.box[3] = m->launch.longitude + 5.0;
+		if (spec->wind.box[0] < -90.0)
+			spec->wind.box[0] = -90.0;
+		if (spec->wind.box[1] > 90.0)
+			spec->wind.box[1] = 90.0;
+	} else {
+		memcpy(spec->wind.box, b, sizeof spec->wind.box);
+	}
+	spec->threads = m->uncertainty.threads;
+}
+
+/* The mean ballast drop of the mission, 0 when it drops none. */
+static double
+mean_ballast_kg(const struct bmc_mission *m)
+{
+	double sum = 0.0;
+	int i, n = 0;
+
+	if (m == NULL)
+		return 0.0;
+	for (i = 0; i < m->control.nevents; i++) {
+		if (m->control.events[i].kind == BMC_EVENT_BALLAST) {
+			sum += m->control.events[i].mass_kg;
+			n++;
+		}
+	}
+	return n > 0 ? sum / n : 0.0;
+}
+
+void
+bmc_ensemble_draw_from_uniforms(const struct bmc_ensemble_spec *spec, const double *u,
+				struct bmc_member *mem)
+{
+	const struct bmc_mission *m = spec->setup.mission;
+	double mb;
+
+	bmc_member_nominal(m, mem);
+	/* Operational uncertainty (lift) also carries the ballast and valve factors; one factor
+	 * multiplies every ballast drop, its sd relative to the mean drop. */
+	if (spec->sources & BMC_SRC_LIFT) {
+		/* free lift ratio ~ N(1 + f, sd); the flight sets the gas for ratio * weight */
+		mem->free_lift = bmc_sampling_normal(u[BMC_DIM_LIFT], 1.0 + mem->free_lift,
+						     spec->lift_sd) - 1.0;
+		mb = mean_ballast_kg(m);
+		if (mb > 0.0 && spec->ballast_sd_kg > 0.0)
+			mem->ballast_factor = bmc_sampling_normal_positive(u[BMC_DIM_BALLAST], 1.0,
+									   spec->ballast_sd_kg / mb);
+		if (spec->valve_rate_sd > 0.0)
+			mem->valve_factor = bmc_sampling_normal_positive(u[BMC_DIM_VALVE], 1.0,
+									 spec->valve_rate_sd);
+	}
+	if (spec->sources & BMC_SRC_DRAG)
+		mem->drag_coefficient = bmc_sampling_normal_positive(u[BMC_DIM_DRAG],
+								     mem->drag_coefficient,
+								     spec->drag_sd);
+	if (spec->sources & BMC_SRC_VOLUME)
+		mem->volume_factor = bmc_sampling_normal_positive(u[BMC_DIM_VOLUME], 1.0,
+								  spec->volume_sd);
+}
+
+int
+bmc_ensemble_draw(const struct bmc_ensemble_spec *spec, uint64_t i, struct bmc_member *mem)
+{
+	double u[BMC_DIM_COUNT];
+	bmc_sampler *s;
+
+	if (spec->draws != NULL) {
+		*mem = spec->draws[i];
+		return BMC_OK;
+	}
+	if ((s = bmc_sampler_alloc(spec->sampling, spec->seed)) == NULL)
+		return BMC_ENOMEM;
+	bmc_sampler_uniforms(s, i, u);
+	bmc_sampler_free(s);
+	bmc_ensemble_draw_from_uniforms(spec, u, mem);
+	return BMC_OK;
+}
+
+int
+bmc_ensemble_deterministic(const struct bmc_flight_setup *setup, struct bmc_flight_result *res,
+			   bmc_track *track, char **cause)
+{
+	struct bmc_member mem;
+	bmc_flight_ws *ws;
+	int rc;
+
+	bmc_member_nominal(setup->mission, &mem);
+	if ((ws = bmc_flight_ws_alloc()) == NULL) {
+		bmc_cause_set(cause, "out of memory for the flight workspace.");
+		return BMC_ENOMEM;
+	}
+	rc = bmc_flight_run(setup, &mem, NULL, ws, res, track, cause);
+	bmc_flight_ws_free(ws);
+	if (rc == BMC_OK && res->end != BMC_END_LANDED)
+		rc = BMC_EFAIL;
+	if (res->end == BMC_END_CANCELLED)
+		rc = BMC_ECANCEL;
+	return rc;
+}
+
+void
+bmc_ensemble_offsets(struct bmc_member_result *r, int n, double lat0, double lon0)
+{
+	double e, no;
+	int i;
+
+	for (i = 0; i < n; i++) {
+		if (r[i].end != BMC_END_LANDED) {
+			r[i].east_km = r[i].north_km = NAN;
+			continue;
+		}
+		bmc_geo_enu(lat0, lon0, r[i].landing_lat, r[i].landing_lon, &e, &no);
+		r[i].east_km = e / 1000.0;
+		r[i].north_km = no / 1000.0;
+	}
+}
+
+struct run;
+
+struct worker {
+	struct run *run;
+	pthread_t thread;
+	bmc_flight_ws *ws;
+	bmc_wind_pert *pert;
+	bmc_sampler *sampler;
+	int first_fail;          /* lowest failed member index, or -1 */
+	char *fail_cause;
+};
+
+struct run {
+	const struct bmc_ensemble_spec *spec;
+	struct bmc_member_result *out;
+	uint64_t wind_seed;
+	atomic_int next, done, stop;
+};
+
+static int
+cancelled(struct run *r)
+{
+	const volatile int *c = r->spec->setup.cancel;
+
+	return atomic_load_explicit(&r->stop, memory_order_relaxed) ||
+	       (c != NULL && *c);
+}
+
+/* Flies member i into its slot. */
+static void
+fly_member(struct worker *w, int i)
+{
+	const struct bmc_ensemble_spec *spec = w->run->spec;
+	struct bmc_member_result *o = &w->run->out[i];
+	struct bmc_flight_result res;
+	const bmc_wind_pert *pp = NULL;
+	double u[BMC_DIM_COUNT];
+	char *c = NULL;
+	int rc;
+
+	memset(o, 0, sizeof *o);
+	if (spec->draws != NULL) {
+		o->draw = spec->draws[i];
+	} else {
+		bmc_sampler_uniforms(w->sampler, (uint64_t)i, u);
+		bmc_ensemble_draw_from_uniforms(spec, u, &o->draw);
+	}
+	if (w->pert != NULL) {
+		bmc_wind_pert_draw(w->pert, w->run->wind_seed,
+				   spec->wind_index != NULL ? spec->wind_index[i] : (uint64_t)i);
+		o->weather_member = bmc_wind_pert_member(w->pert);
+		pp = w->pert;
+	}
+	memset(&res, 0, sizeof res);
+	rc = bmc_flight_run(&spec->setup, &o->draw, pp, w->ws, &res, NULL, &c);
+	o->end = res.end;
+	if (rc != BMC_OK && o->end == BMC_END_LANDED)
+		o->end = BMC_END_NUMERIC;
+	if (o->end == BMC_END_LANDED) {
+		o->landing_lat = res.landing_lat;
+		o->landing_lon = res.landing_lon;
+		o->landing_time_s = res.landing_time_s;
+	} else {
+		o->landing_lat = o->landing_lon = o->landing_time_s = NAN;
+		if (o->end != BMC_END_CANCELLED && (w->first_fail < 0 || i < w->first_fail)) {
+			free(w->fail_cause);
+			w->fail_cause = c;
+			c = NULL;
+			w->first_fail = i;
+		}
+	}
+	o->max_altitude_m = res.max_altitude_m;
+	o->float_time_s = res.float_time_s;
+	o->east_km = o->north_km = NAN;
+	free(c);
+}
+
+static void *
+worker_main(void *arg)
+{
+	struct worker *w = arg;
+	struct run *r = w->run;
+	int total = r->spec->members, i, lo, hi, d;
+
+	for (;;) {
+		if (cancelled(r))
+			break;
+		lo = atomic_fetch_add(&r->next, CHUNK);
+		if (lo >= total)
+			break;
+		hi = lo + CHUNK < total ? lo + CHUNK : total;
+		for (i = lo; i < hi; i++) {
+			if (cancelled(r)) {
+				atomic_store(&r->stop, 1);
+				break;
+			}
+			fly_member(w, i);
+			if (r->out[i].end == BMC_END_CANCELLED) {
+				atomic_store(&r->stop, 1);
+				break;
+			}
+		}
+		d = atomic_fetch_add(&r->done, i - lo) + (i - lo);
+		if (r->spec->progress != NULL)
+			r->spec->progress(r->spec->progress_user, d, total);
+	}
+	return NULL;
+}
+
+static void
+worker_release(struct worker *w)
+{
+	bmc_flight_ws_free(w->ws);
+	bmc_wind_pert_free(w->pert);
+	bmc_sampler_free(w->sampler);
+	free(w->fail_cause);
+}
+
+int
+bmc_ensemble_run(const struct bmc_ensemble_spec *spec, struct bmc_member_result *out,
+		 int *failed, char **cause)
+{
+	struct bmc_flight_result det;
+	struct worker *ws;
+	struct run run;
+	int nt, t, i, rc = BMC_OK, started = 0, nfail = 0, first = -1;
+	char *fc = NULL;
+
+	*failed = 0;
+	if (spec->members < 1) {
+		bmc_cause_set(cause, "an ensemble needs at least one member (members = %d).",
+			      spec->members);
+		return BMC_EINPUT;
+	}
+	nt = spec->threads > 0 ? spec->threads : bmc_ensemble_default_threads();
+	if (nt > (spec->members + CHUNK - 1) / CHUNK)
+		nt = (spec->members + CHUNK - 1) / CHUNK;
+	if (nt < 1)
+		nt = 1;
+	memset(&run, 0, sizeof run);
+	run.spec = spec;
+	run.out = out;
+	run.wind_seed = bmc_ensemble_wind_seed(spec->seed);
+	atomic_init(&run.next, 0);
+	atomic_init(&run.done, 0);
+	atomic_init(&run.stop, 0);
+	if ((ws = calloc((size_t)nt, sizeof *ws)) == NULL) {
+		bmc_cause_set(cause, "out of memory for %d ensemble workers.", nt);
+		return BMC_ENOMEM;
+	}
+	for (t = 0; t < nt && rc == BMC_OK; t++) {
+		ws[t].run = &run;
+		ws[t].first_fail = -1;
+		ws[t].ws = bmc_flight_ws_alloc();
+		ws[t].sampler = bmc_sampler_alloc(spec->sampling, spec->seed);
+		if (ws[t].ws == NULL || ws[t].sampler == NULL ||
+		    (spec->draws == NULL &&
+		     bmc_sampler_reserve(ws[t].sampler, (uint64_t)spec->members) != BMC_OK)) {
+			bmc_cause_set(cause, "out of memory for the ensemble workers.");
+			rc = BMC_ENOMEM;
+		} else if (spec->sources & BMC_SRC_WIND) {
+			rc = bmc_wind_pert_alloc(spec->setup.weather, &spec->wind, &ws[t].pert, cause);
+		}
+	}
+	for (t = 0; t < nt && rc == BMC_OK; t++) {
+		if (pthread_create(&ws[t].thread, NULL, worker_main, &ws[t]) != 0) {
+			atomic_store(&run.stop, 1);
+			bmc_cause_set(cause, "cannot start ensemble thread %d of %d.", t + 1, nt);
+			rc = BMC_EFAIL;
+			break;
+		}
+		started++;
+	}
+	for (t = 0; t < started; t++)
+		pthread_join(ws[t].thread, NULL);
+	for (t = 0; t < nt; t++) {
+		if (ws[t].first_fail >= 0 && (first < 0 || ws[t].first_fail < first)) {
+			first = ws[t].first_fail;
+			fc = ws[t].fail_cause;
+		}
+	}
+	if (rc == BMC_OK && (atomic_load(&run.stop) ||
+			     (spec->setup.cancel != NULL && *spec->setup.cancel))) {
+		bmc_cause_set(cause, "the ensemble was cancelled after %d of %d members.",
+			      atomic_load(&run.done), spec->members);
+		rc = BMC_ECANCEL;
+	}
+	if (rc == BMC_OK) {
+		for (i = 0; i < spec->members; i++)
+			if (out[i].end != BMC_END_LANDED)
+				nfail++;
+		*failed = nfail;
+		if (nfail > 0)
+			bmc_cause_set(cause, "%d of %d members did not land; the first, member %d, "
+				      "ended with %s: %s", nfail, spec->members, first,
+				      bmc_flight_end_name(out[first].end),
+				      fc != NULL ? fc : "no reason given.");
+		if (nfail == spec->members)
+			rc = BMC_EFAIL;
+	}
+	if (rc == BMC_OK) {
+		if (spec->have_det) {
+			bmc_ensemble_offsets(out, spec->members, spec->det_lat, spec->det_lon);
+		} else if (bmc_ensemble_deterministic(&spec->setup, &det, NULL, NULL) == BMC_OK) {
+			bmc_ensemble_offsets(out, spec->members, det.landing_lat, det.landing_lon);
+		}
+	}
+	for (t = 0; t < nt; t++)
+		worker_release(&ws[t]);
+	free(ws);
+	return rc;
+}
+
+int
+bmc_study_open(const struct bmc_mission *m, struct bmc_study *st, char **cause)
+{
+	struct bmc_envelope_spec es;
+	int rc;
+
+	memset(st, 0, sizeof *st);
+	if ((rc = bmc_weather_from_mission(m, &st->weather, cause)) != BMC_OK)
+		return rc;
+	memset(&es, 0, sizeof es);
+	es.payload_mass_kg = m->balloon.payload_mass_kg;
+	es.film_thickness_m = m->balloon.film_thickness_m;
+	es.film_density_kgm3 = m->balloon.film_density_kgm3;
+	es.target_altitude_m = m->balloon.target_altitude_m;
+	es.free_lift = m->balloon.free_lift;
+	es.gas_constant = m->balloon.gas == BMC_GAS_HYDROGEN ? BMC_R_HYDROGEN : BMC_R_HELIUM;
+	if ((rc = bmc_envelope_design(&es, &st->envelope, cause)) != BMC_OK) {
+		bmc_weather_free(st->weather);
+		st->weather = NULL;
+		return rc;
+	}
+	st->setup.mission = m;
+	st->setup.envelope = &st->envelope;
+	st->setup.weather = st->weather;
+	st->setup.rtol_scale = 1.0;
+	st->setup.cancel = NULL;
+	return BMC_OK;
+}
+
+void
+bmc_study_close(struct bmc_study *st)
+{
+	if (st == NULL)
+		return;
+	bmc_weather_free(st->weather);
+	st->weather = NULL;
+}

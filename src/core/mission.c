@@ -1,0 +1,1132 @@
+#include "config.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <glob.h>
+#include <limits.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <ini.h>
+
+#include "balloonmc/cause.h"
+#include "balloonmc/mission.h"
+#include "balloonmc/timeutil.h"
+
+enum ktype {
+	K_DOUBLE, K_INT, K_U64, K_STRING, K_ENUM, K_TIME, K_TERMINATION, K_SOURCES, K_BOX,
+	K_FILES, K_ZONES, K_BALLAST, K_VALVE
+};
+
+/* Range flags. */
+#define LO_OPEN 1 /* value must be > lo */
+#define ZERO_OK 2 /* 0 is allowed besides [lo, hi] */
+
+struct key {
+	const char *section, *name;
+	int type;
+	size_t off;
+	double lo, hi;
+	int flags;
+	const char *const *names; /* K_ENUM values; K_ZONES: the kind as names[0] */
+	const char *help;
+};
+
+static const char *const models[] = { "physical", "kinematic", NULL };
+static const char *const gases[] = { "helium", "hydrogen", NULL };
+static const char *const sources[] = { "standard", "uniform", "gfs", NULL };
+static const char *const wind_modes[] = { "paper", "correlated", "ensemble", NULL };
+static const char *const samplings[] = { "pseudo", "sobol", NULL };
+static const char *const kind_nl[] = { "no_landing", NULL };
+static const char *const kind_no[] = { "no_overflight", NULL };
+
+#define OFF(f) offsetof(struct bmc_mission, f)
+
+static const struct key keys[] = {
+	{ "launch", "site", K_STRING, OFF(launch.site), 0, 0, 0, NULL, "name of the launch site" },
+	{ "launch", "latitude", K_DOUBLE, OFF(launch.latitude), -90, 90, 0, NULL, "degrees north" },
+	{ "launch", "longitude", K_DOUBLE, OFF(launch.longitude), -180, 360, 0, NULL, "degrees east" },
+	{ "launch", "elevation_m", K_DOUBLE, OFF(launch.elevation_m), -500, 9000, 0, NULL, "m above sea level" },
+	{ "launch", "time", K_TIME, OFF(launch.time), 0, 0, 0, NULL, "ISO 8601 with offset" },
+
+	{ "balloon", "model", K_ENUM, OFF(balloon.model), 0, 0, 0, models, "physical or kinematic" },
+	{ "balloon", "payload_mass_kg", K_DOUBLE, OFF(balloon.payload_mass_kg), 0, 20000, LO_OPEN, NULL, "suspended mass, kg" },
+	{ "balloon", "film_thickness_m", K_DOUBLE, OFF(balloon.film_thickness_m), 0, 1e-3, LO_OPEN, NULL, "m" },
+	{ "balloon", "film_density_kgm3", K_DOUBLE, OFF(balloon.film_density_kgm3), 0, 3000, LO_OPEN, NULL, "kg/m3" },
+	{ "balloon", "target_altitude_m", K_DOUBLE, OFF(balloon.target_altitude_m), 1000, 60000, 0, NULL, "float altitude, m" },
+	{ "balloon", "free_lift", K_DOUBLE, OFF(balloon.free_lift), -0.9, 3, 0, NULL, "fraction of gross weight" },
+	{ "balloon", "drag_coefficient", K_DOUBLE, OFF(balloon.drag_coefficient), 0, 5, LO_OPEN, NULL, "Cd on the top area" },
+	{ "balloon", "virtual_mass_coefficient", K_DOUBLE, OFF(balloon.virtual_mass_coefficient), 0, 2, 0, NULL, "added-mass coefficient" },
+	{ "balloon", "gas", K_ENUM, OFF(balloon.gas), 0, 0, 0, gases, "helium or hydrogen" },
+	{ "balloon", "ascent_rate_ms", K_DOUBLE, OFF(balloon.ascent_rate_ms), 0, 50, LO_OPEN, NULL, "kinematic ascent rate, m/s" },
+	{ "balloon", "float_altitude_m", K_DOUBLE, OFF(balloon.float_altitude_m), 100, 60000, ZERO_OK, NULL, "kinematic float altitude, m (0: none)" },
+	{ "balloon", "burst_altitude_m", K_DOUBLE, OFF(balloon.burst_altitude_m), 100, 60000, ZERO_OK, NULL, "kinematic burst altitude, m (0: none)" },
+
+	{ "film", "absorptivity", K_DOUBLE, OFF(film.absorptivity), 0, 1, 0, NULL, "visible absorptivity" },
+	{ "film", "transmissivity", K_DOUBLE, OFF(film.transmissivity), 0, 1, 0, NULL, "visible transmissivity" },
+	{ "film", "absorptivity_ir", K_DOUBLE, OFF(film.absorptivity_ir), 0, 1, 0, NULL, "infrared absorptivity" },
+	{ "film", "transmissivity_ir", K_DOUBLE, OFF(film.transmissivity_ir), 0, 1, 0, NULL, "infrared transmissivity" },
+	{ "film", "emissivity", K_DOUBLE, OFF(film.emissivity), 0, 1, 0, NULL, "infrared emissivity" },
+	{ "film", "specific_heat_jkgk", K_DOUBLE, OFF(film.specific_heat_jkgk), 100, 10000, 0, NULL, "J/(kg K)" },
+
+	{ "environment", "albedo", K_DOUBLE, OFF(environment.albedo), 0, 1, 0, NULL, "ground/cloud albedo" },
+	{ "environment", "ground_emissivity", K_DOUBLE, OFF(environment.ground_emissivity), 0, 1, 0, NULL, "ground IR emissivity" },
+	{ "environment", "ground_temperature_k", K_DOUBLE, OFF(environment.ground_temperature_k), 150, 350, ZERO_OK, NULL, "K (0: air at the ground)" },
+
+	{ "flight", "termination", K_TERMINATION, OFF(flight.termination), 0, 0, 0, NULL, "duration, ISO time or altitude" },
+	{ "flight", "rtol", K_DOUBLE, OFF(flight.rtol), 1e-10, 0.1, 0, NULL, "integrator relative tolerance" },
+	{ "flight", "max_step_s", K_DOUBLE, OFF(flight.max_step_s), 0.01, 3600, 0, NULL, "largest step, s" },
+	{ "flight", "max_duration_s", K_DOUBLE, OFF(flight.max_duration_s), 60, 30 * 86400.0, 0, NULL, "longest flight, s" },
+
+	{ "descent", "parachute_drag_area_m2", K_DOUBLE, OFF(descent.parachute_drag_area_m2), 0.01, 10000, ZERO_OK, NULL, "Cd*A, m2 (0: use the rate)" },
+	{ "descent", "sea_level_descent_rate_ms", K_DOUBLE, OFF(descent.sea_level_descent_rate_ms), 0.1, 200, ZERO_OK, NULL, "m/s at sea level" },
+
+	{ "weather", "source", K_ENUM, OFF(weather.source), 0, 0, 0, sources, "standard, uniform or gfs" },
+	{ "weather", "files", K_FILES, OFF(weather.files), 0, 0, 0, NULL, "GRIB2 files or globs" },
+	{ "weather", "wind_east_ms", K_DOUBLE, OFF(weather.wind_east_ms), -200, 200, 0, NULL, "uniform wind east, m/s" },
+	{ "weather", "wind_north_ms", K_DOUBLE, OFF(weather.wind_north_ms), -200, 200, 0, NULL, "uniform wind north, m/s" },
+	{ "weather", "max_time_gap_h", K_DOUBLE, OFF(weather.max_time_gap_h), 0, 10000, 0, NULL, "steady-field warning, h" },
+
+	{ "uncertainty", "members", K_INT, OFF(uncertainty.members), 1, 10000000, 0, NULL, "ensemble size" },
+	{ "uncertainty", "seed", K_U64, OFF(uncertainty.seed), 0, 0, 0, NULL, "random seed" },
+	{ "uncertainty", "sources", K_SOURCES, OFF(uncertainty.sources), 0, 0, 0, NULL, "lift,drag,wind,volume or none" },
+	{ "uncertainty", "sampling", K_ENUM, OFF(uncertainty.sampling), 0, 0, 0, samplings, "pseudo or sobol" },
+	{ "uncertainty", "lift_sd", K_DOUBLE, OFF(uncertainty.lift_sd), 0, 1, 0, NULL, "sd of the free-lift ratio" },
+	{ "uncertainty", "drag_sd", K_DOUBLE, OFF(uncertainty.drag_sd), 0, 5, 0, NULL, "sd of Cd" },
+	{ "uncertainty", "volume_sd", K_DOUBLE, OFF(uncertainty.volume_sd), 0, 0.5, 0, NULL, "sd of the volume factor" },
+	{ "uncertainty", "wind", K_ENUM, OFF(uncertainty.wind), 0, 0, 0, wind_modes, "paper, correlated or ensemble" },
+	{ "uncertainty", "wind_fraction", K_DOUBLE, OFF(uncertainty.wind_fraction), 0, 1, 0, NULL, "paper mode f" },
+	{ "uncertainty", "wind_box", K_BOX, OFF(uncertainty.wind_box), 0, 0, 0, NULL, "S,N,W,E degrees" },
+	{ "uncertainty", "wind_sd_ms", K_DOUBLE, OFF(uncertainty.wind_sd_ms), 0, 50, 0, NULL, "correlated sd, m/s" },
+	{ "uncertainty", "wind_length_km", K_DOUBLE, OFF(uncertainty.wind_length_km), 1, 20000, 0, NULL, "correlated length, km" },
+	{ "uncertainty", "wind_height_m", K_DOUBLE, OFF(uncertainty.wind_height_m), 10, 100000, 0, NULL, "correlated height, m" },
+	{ "uncertainty", "threads", K_INT, OFF(uncertainty.threads), 0, 1024, 0, NULL, "worker threads (0: cores)" },
+	{ "uncertainty", "ballast_sd_kg", K_DOUBLE, OFF(uncertainty.ballast_sd_kg), 0, 1000, 0, NULL, "sd of ballast masses, kg" },
+	{ "uncertainty", "valve_rate_sd", K_DOUBLE, OFF(uncertainty.valve_rate_sd), 0, 1, 0, NULL, "relative sd of valve rates" },
+
+	{ "zones", "no_landing", K_ZONES, OFF(zones), 0, 0, 0, kind_nl, "GeoJSON files" },
+	{ "zones", "no_overflight", K_ZONES, OFF(zones), 0, 0, 0, kind_no, "GeoJSON files" },
+	{ "zones", "threshold", K_DOUBLE, OFF(zones.threshold), 0, 1, 0, NULL, "probability that fails a scan" },
+
+	{ "control", "ballast", K_BALLAST, OFF(control), 0, 0, 0, NULL, "MASS_KG@TRIGGER, ..." },
+	{ "control", "valve", K_VALVE, OFF(control), 0, 0, 0, NULL, "RATE_KGS:DURATION@TRIGGER, ..." },
+};
+
+#define NKEYS ((int)(sizeof keys / sizeof keys[0]))
+
+static struct bmc_mission_key_info key_info[NKEYS];
+
+void
+bmc_mission_defaults(struct bmc_mission *m)
+{
+	memset(m, 0, sizeof *m);
+	snprintf(m->launch.site, sizeof m->launch.site, "Goheung");
+	m->launch.latitude = 34.623593;
+	m->launch.longitude = 127.185920;
+	m->launch.elevation_m = 0.0;
+	m->launch.time = bmc_time_from_utc(2015, 6, 29, 21, 0, 0); /* 2015-06-30T06:00+09:00 */
+	m->launch.tz_offset_s = 9 * 3600;
+
+	m->balloon.model = BMC_MODEL_PHYSICAL;
+	m->balloon.payload_mass_kg = 10.0;
+	m->balloon.film_thickness_m = 20e-6;
+	m->balloon.film_density_kgm3 = 940.0;
+	m->balloon.target_altitude_m = 30000.0;
+	m->balloon.free_lift = 0.10;
+	m->balloon.drag_coefficient = 0.45;
+	m->balloon.virtual_mass_coefficient = 0.37;
+	m->balloon.gas = BMC_GAS_HELIUM;
+	m->balloon.ascent_rate_ms = 5.0;
+	m->balloon.float_altitude_m = 30000.0;
+	m->balloon.burst_altitude_m = 0.0;
+
+	/* Clear polyethylene, literature ranges (see balloonmc-mission(5)). */
+	m->film.absorptivity = 0.05;
+	m->film.transmissivity = 0.88;
+	m->film.absorptivity_ir = 0.15;
+	m->film.transmissivity_ir = 0.78;
+	m->film.emissivity = 0.15;
+	m->film.specific_heat_jkgk = 2092.0;
+
+	m->environment.albedo = 0.3;
+	m->environment.ground_emissivity = 0.95;
+	m->environment.ground_temperature_k = 0.0;
+
+	m->flight.termination = BMC_TERM_DURATION;
+	m->flight.termination_duration_s = 5 * 3600.0;
+	m->flight.rtol = 1e-4;
+	m->flight.max_step_s = 120.0;
+	m->flight.max_duration_s = 2 * 86400.0;
+
+	m->descent.parachute_drag_area_m2 = 0.0;
+	m->descent.sea_level_descent_rate_ms = 5.0;
+
+	m->weather.source = BMC_WX_STANDARD;
+	m->weather.max_time_gap_h = 6.0;
+
+	m->uncertainty.members = 10000;
+	m->uncertainty.seed = 1;
+	m->uncertainty.sources = BMC_SRC_ALL;
+	m->uncertainty.sampling = BMC_SAMPLING_PSEUDO;
+	m->uncertainty.lift_sd = 0.02;
+	m->uncertainty.drag_sd = 0.1;
+	m->uncertainty.volume_sd = 0.01;
+	m->uncertainty.wind = BMC_WIND_PAPER;
+	m->uncertainty.wind_fraction = 0.1;
+	m->uncertainty.wind_sd_ms = 2.0;
+	m->uncertainty.wind_length_km = 500.0;
+	m->uncertainty.wind_height_m = 3000.0;
+	m->uncertainty.threads = 0;
+
+	m->zones.threshold = 0.01;
+}
+
+/* --- data directory ------------------------------------------------------------------------ */
+
+static int
+is_file(const char *p)
+{
+	struct stat st;
+
+	return stat(p, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+static int
+is_dir(const char *p)
+{
+	struct stat st;
+
+	return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+/* 1 when the running program sits in (or one below) a configured build tree. */
+static int
+running_from_build_tree(void)
+{
+	char exe[PATH_MAX], probe[PATH_MAX + 32];
+	ssize_t n;
+	char *slash;
+	int up;
+
+	if ((n = readlink("/proc/self/exe", exe, sizeof exe - 1)) <= 0)
+		return 0;
+	exe[n] = '\0';
+	for (up = 0; up < 2; up++) {
+		if ((slash = strrchr(exe, '/')) == NULL)
+			return 0;
+		*slash = '\0';
+		snprintf(probe, sizeof probe, "%s/config.status", exe);
+		if (is_file(probe))
+			return 1;
+	}
+	return 0;
+}
+
+const char *
+bmc_data_dir(void)
+{
+	const char *env = getenv("BALLOONMC_DATADIR");
+
+	if (env != NULL && *env != '\0')
+		return env;
+	if (running_from_build_tree() && is_dir(BMC_SRCDATADIR))
+		return BMC_SRCDATADIR;
+	if (is_dir(BMC_PKGDATADIR))
+		return BMC_PKGDATADIR;
+	return BMC_SRCDATADIR;
+}
+
+int
+bmc_mission_resolve(const char *name, char *buf, int len, char **cause)
+{
+	const char *dir;
+
+	if (strchr(name, '/') != NULL || is_file(name)) {
+		if (!is_file(name)) {
+			bmc_cause_set(cause, "%s: the mission file does not exist or is not a regular "
+					     "file.", name);
+			return BMC_EINPUT;
+		}
+		snprintf(buf, len, "%s", name);
+		return BMC_OK;
+	}
+	dir = bmc_data_dir();
+	snprintf(buf, len, "%s/missions/%s%s", dir, name,
+		 strlen(name) > 4 && strcmp(name + strlen(name) - 4, ".ini") == 0 ? "" : ".ini");
+	if (!is_file(buf)) {
+		bmc_cause_set(cause, "%s: no such mission file, and no shipped mission of that name in "
+				     "%s/missions (the shipped missions are 'default' and 'table1').",
+			      name, dir);
+		return BMC_EINPUT;
+	}
+	return BMC_OK;
+}
+
+/* --- parsing ---------------------------------------------------------------------------------- */
+
+struct parse {
+	struct bmc_mission *m;
+	const char *file;     /* for messages: the file, or "--set" */
+	char dir[BMC_PATH_LEN]; /* directory of the file, for relative paths */
+	FILE *f;
+	int line;             /* current line number */
+	int long_line;        /* the line being read did not fit */
+	int line_indented;    /* the current line starts with white space (a continuation) */
+	int seen[NKEYS];      /* line where each key was set */
+	int zones_reset[2], events_reset[2];
+	char sections[16][32];
+	int nsections;
+	char last_section[32];
+	int last_key;
+	int nkeys;
+	int status;
+	char **cause;
+};
+
+static void
+where(const struct parse *p, char *buf, size_t len)
+{
+	if (p->line > 0)
+		snprintf(buf, len, "%s:%d", p->file, p->line);
+	else
+		snprintf(buf, len, "%s", p->file);
+}
+
+static int
+fail(struct parse *p, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+static int
+fail(struct parse *p, const char *fmt, ...)
+{
+	char w[BMC_PATH_LEN + 32], *msg = NULL;
+	va_list ap;
+
+	va_start(ap, fmt);
+	bmc_cause_vset(&msg, fmt, ap);
+	va_end(ap);
+	where(p, w, sizeof w);
+	bmc_cause_set(p->cause, "%s: %s", w, msg != NULL ? msg : "bad value.");
+	free(msg);
+	p->status = BMC_EINPUT;
+	return 0;
+}
+
+static int
+levenshtein(const char *a, const char *b)
+{
+	int la = (int)strlen(a), lb = (int)strlen(b), i, j, prev, tmp, d[64];
+
+	if (la > 62 || lb > 62)
+		return 99;
+	for (j = 0; j <= lb; j++)
+		d[j] = j;
+	for (i = 1; i <= la; i++) {
+		prev = d[0];
+		d[0] = i;
+		for (j = 1; j <= lb; j++) {
+			tmp = d[j];
+			d[j] = a[i - 1] == b[j - 1] ? prev : 1 + (prev < d[j] ? (prev < d[j - 1] ? prev : d[j - 1]) : (d[j] < d[j - 1] ? d[j] : d[j - 1]));
+			prev = tmp;
+		}
+	}
+	return d[lb];
+}
+
+static int
+find_key(const char *section, const char *name)
+{
+	int i;
+
+	for (i = 0; i < NKEYS; i++) {
+		if (strcmp(keys[i].section, section) == 0 && strcmp(keys[i].name, name) == 0)
+			return i;
+	}
+	return -1;
+}
+
+static int
+known_section(const char *section)
+{
+	int i;
+
+	for (i = 0; i < NKEYS; i++) {
+		if (strcmp(keys[i].section, section) == 0)
+			return 1;
+	}
+	return 0;
+}
+
+static void
+list_section_keys(const char *section, char *buf, size_t len)
+{
+	int i;
+	size_t n = 0;
+
+	buf[0] = '\0';
+	for (i = 0; i < NKEYS && n < len; i++) {
+		if (strcmp(keys[i].section, section) == 0)
+			n += snprintf(buf + n, len - n, "%s%s", n > 0 ? ", " : "", keys[i].name);
+	}
+}
+
+static int
+unknown_key(struct parse *p, const char *section, const char *name)
+{
+	char list[1024];
+	int i, best = -1, bd = 99, d;
+
+	if (!known_section(section)) {
+		return fail(p, "unknown section [%s]; the sections are [launch], [balloon], [film], "
+			       "[environment], [flight], [descent], [weather], [uncertainty], [zones] "
+			       "and [control].", section);
+	}
+	for (i = 0; i < NKEYS; i++) {
+		if (strcmp(keys[i].section, section) != 0)
+			continue;
+		d = levenshtein(name, keys[i].name);
+		if (d < bd) {
+			bd = d;
+			best = i;
+		}
+	}
+	list_section_keys(section, list, sizeof list);
+	if (best >= 0 && bd <= 3)
+		return fail(p, "unknown key '%s' in [%s] (did you mean '%s'?); the keys of [%s] are %s.",
+			    name, section, keys[best].name, section, list);
+	return fail(p, "unknown key '%s' in [%s]; the keys of [%s] are %s.", name, section, section,
+		    list);
+}
+
+static int
+parse_number(const char *v, double *out)
+{
+	char *end;
+
+	errno = 0;
+	*out = strtod(v, &end);
+	while (end != v && isspace((unsigned char)*end))
+		end++;
+	return end == v || *end != '\0' || errno == ERANGE ? -1 : 0;
+}
+
+static void
+range_text(const struct key *k, char *buf, size_t len)
+{
+	snprintf(buf, len, "%s%s%g and %g%s", k->flags & ZERO_OK ? "0, or between " : "between ",
+		 k->flags & LO_OPEN ? "more than " : "", k->lo, k->hi, "");
+}
+
+static int
+set_double(struct parse *p, const struct key *k, const char *v, double *dst)
+{
+	double x;
+	char r[128];
+
+	range_text(k, r, sizeof r);
+	if (parse_number(v, &x) != 0)
+		return fail(p, "%s.%s = '%s' is not a number; it must be a number %s (SI units).",
+			    k->section, k->name, v, r);
+	if (!isfinite(x))
+		return fail(p, "%s.%s = '%s': NaN and infinite values are not allowed; it must be %s.",
+			    k->section, k->name, v, r);
+	if ((k->flags & ZERO_OK) && x == 0.0) {
+		*dst = 0.0;
+		return 1;
+	}
+	if (x < k->lo || x > k->hi || ((k->flags & LO_OPEN) && x <= k->lo))
+		return fail(p, "%s.%s = %s is out of range; it must be %s.", k->section, k->name, v, r);
+	*dst = x;
+	return 1;
+}
+
+/* Splits a comma-separated list in place; returns the count. */
+static int
+split_list(char *s, char **items, int max)
+{
+	int n = 0;
+	char *tok, *save = NULL, *e;
+
+	for (tok = strtok_r(s, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
+		while (isspace((unsigned char)*tok))
+			tok++;
+		e = tok + strlen(tok);
+		while (e > tok && isspace((unsigned char)e[-1]))
+			*--e = '\0';
+		if (*tok == '\0')
+			continue;
+		if (n == max)
+			return max + 1;
+		items[n++] = tok;
+	}
+	return n;
+}
+
+static const char *
+cache_dir(char *buf, size_t len)
+{
+	const char *x = getenv("XDG_CACHE_HOME"), *h = getenv("HOME");
+
+	if (x != NULL && *x == '/')
+		snprintf(buf, len, "%s/balloonmc", x);
+	else
+		snprintf(buf, len, "%s/.cache/balloonmc", h != NULL ? h : ".");
+	return buf;
+}
+
+/* Resolves a path relative to the mission's directory ("cache:" names the download cache). */
+static void
+resolve_path(const struct parse *p, const char *item, char *out, size_t len)
+{
+	char cd[BMC_PATH_LEN];
+	int n;
+
+	if (strncmp(item, "cache:", 6) == 0)
+		n = snprintf(out, len, "%s/%s", cache_dir(cd, sizeof cd), item + 6);
+	else if (item[0] == '/' || p->dir[0] == '\0')
+		n = snprintf(out, len, "%s", item);
+	else
+		n = snprintf(out, len, "%s/%s", p->dir, item);
+	if (n < 0 || (size_t)n >= len)
+		out[len - 1] = '\0';
+}
+
+static int
+set_files(struct parse *p, const struct key *k, const char *v, int append)
+{
+	char buf[4096], *items[BMC_MISSION_MAX_FILES + 1], path[BMC_PATH_LEN];
+	struct bmc_mission *m = p->m;
+	int n, i, rc;
+	size_t j;
+	glob_t g;
+
+	if (!append)
+		m->weather.nfiles = 0;
+	snprintf(buf, sizeof buf, "%s", v);
+	n = split_list(buf, items, BMC_MISSION_MAX_FILES);
+	if (n == 0)
+		return fail(p, "%s.%s is empty; name one or more GRIB2 files (globs allowed), "
+			       "separated by commas.", k->section, k->name);
+	for (i = 0; i < n && i < BMC_MISSION_MAX_FILES; i++) {
+		resolve_path(p, items[i], path, sizeof path);
+		rc = glob(path, GLOB_NOSORT ? 0 : 0, NULL, &g);
+		if (rc != 0) {
+			globfree(&g);
+			return fail(p, "%s.%s: '%s' matches no file (looked for %s).", k->section,
+				    k->name, items[i], path);
+		}
+		for (j = 0; j < g.gl_pathc; j++) {
+			if (m->weather.nfiles == BMC_MISSION_MAX_FILES) {
+				globfree(&g);
+				return fail(p, "%s.%s names more than %d files.", k->section, k->name,
+					    BMC_MISSION_MAX_FILES);
+			}
+			snprintf(m->weather.files[m->weather.nfiles++], BMC_PATH_LEN, "%s",
+				 g.gl_pathv[j]);
+		}
+		globfree(&g);
+	}
+	if (n > BMC_MISSION_MAX_FILES)
+		return fail(p, "%s.%s names more than %d files.", k->section, k->name,
+			    BMC_MISSION_MAX_FILES);
+	return 1;
+}
+
+static int
+set_zones(struct parse *p, const struct key *k, const char *v, int append)
+{
+	char buf[4096], *items[BMC_MISSION_MAX_ZONES + 1], path[BMC_PATH_LEN];
+	struct bmc_mission *m = p->m;
+	int kind = k->names == kind_nl ? BMC_ZONE_NO_LANDING : BMC_ZONE_NO_OVERFLIGHT;
+	int n, i, j, w;
+
+	if (!append) {
+		for (i = 0, w = 0; i < m->zones.nfiles; i++) {
+			if (m->zones.files[i].kind != kind)
+				m->zones.files[w++] = m->zones.files[i];
+		}
+		m->zones.nfiles = w;
+	}
+	snprintf(buf, sizeof buf, "%s", v);
+	n = split_list(buf, items, BMC_MISSION_MAX_ZONES);
+	for (i = 0; i < n; i++) {
+		if (strcmp(items[i], "none") == 0)
+			continue;
+		resolve_path(p, items[i], path, sizeof path);
+		if (!is_file(path))
+			return fail(p, "%s.%s: the zone file %s does not exist.", k->section, k->name,
+				    path);
+		if (m->zones.nfiles >= BMC_MISSION_MAX_ZONES || n > BMC_MISSION_MAX_ZONES)
+			return fail(p, "[zones] names more than %d files.", BMC_MISSION_MAX_ZONES);
+		j = m->zones.nfiles++;
+		snprintf(m->zones.files[j].path, BMC_PATH_LEN, "%s", path);
+		m->zones.files[j].kind = kind;
+	}
+	return 1;
+}
+
+/* TRIGGER: a duration after launch ("3h", "5400s") or an altitude ("25000m", "25km"). */
+static int
+parse_trigger(const char *t, struct bmc_event *e)
+{
+	char *end;
+	double x;
+	char *c = NULL;
+
+	x = strtod(t, &end);
+	if (end == t || !isfinite(x) || x < 0)
+		return -1;
+	if (strcmp(end, "m") == 0 || strcmp(end, "km") == 0) {
+		e->by_altitude = 1;
+		e->altitude_m = strcmp(end, "km") == 0 ? x * 1000.0 : x;
+		return e->altitude_m <= 60000.0 ? 0 : -1;
+	}
+	if (bmc_duration_parse(t, &e->time_s, &c) != BMC_OK) {
+		free(c);
+		return -1;
+	}
+	e->by_altitude = 0;
+	return 0;
+}
+
+static int
+set_events(struct parse *p, const struct key *k, const char *v, int append)
+{
+	char buf[4096], *items[BMC_MISSION_MAX_EVENTS + 1], *at, *colon, *end;
+	struct bmc_mission *m = p->m;
+	int kind = k->type == K_BALLAST ? BMC_EVENT_BALLAST : BMC_EVENT_VALVE;
+	int n, i, w;
+	struct bmc_event e;
+	char *c = NULL;
+
+	if (!append) {
+		for (i = 0, w = 0; i < m->control.nevents; i++) {
+			if (m->control.events[i].kind != kind)
+				m->control.events[w++] = m->control.events[i];
+		}
+		m->control.nevents = w;
+	}
+	snprintf(buf, sizeof buf, "%s", v);
+	n = split_list(buf, items, BMC_MISSION_MAX_EVENTS);
+	for (i = 0; i < n; i++) {
+		if (strcmp(items[i], "none") == 0)
+			continue;
+		memset(&e, 0, sizeof e);
+		e.kind = kind;
+		if ((at = strchr(items[i], '@')) == NULL || parse_trigger(at + 1, &e) != 0)
+			goto bad;
+		*at = '\0';
+		if (kind == BMC_EVENT_BALLAST) {
+			e.mass_kg = strtod(items[i], &end);
+			if (end == items[i] || (*end != '\0' && strcmp(end, "kg") != 0) ||
+			    !isfinite(e.mass_kg) || e.mass_kg <= 0 || e.mass_kg > 10000)
+				goto bad;
+		} else {
+			if ((colon = strchr(items[i], ':')) == NULL)
+				goto bad;
+			*colon = '\0';
+			e.rate_kgs = strtod(items[i], &end);
+			if (end == items[i] || *end != '\0' || !isfinite(e.rate_kgs) ||
+			    e.rate_kgs <= 0 || e.rate_kgs > 100)
+				goto bad;
+			if (bmc_duration_parse(colon + 1, &e.duration_s, &c) != BMC_OK ||
+			    e.duration_s <= 0) {
+				free(c);
+				goto bad;
+			}
+		}
+		if (m->control.nevents >= BMC_MISSION_MAX_EVENTS || n > BMC_MISSION_MAX_EVENTS)
+			return fail(p, "[control] holds more than %d events.", BMC_MISSION_MAX_EVENTS);
+		m->control.events[m->control.nevents++] = e;
+	}
+	return 1;
+bad:
+	if (kind == BMC_EVENT_BALLAST)
+		return fail(p, "control.ballast: '%s' is not a ballast drop; write MASS_KG@TRIGGER "
+			       "(mass 0-10000 kg, trigger a time after launch like 3h or an altitude "
+			       "like 25000m), e.g. 1.5@3h, 2@28km.", v);
+	return fail(p, "control.valve: '%s' is not a valve opening; write RATE_KGS:DURATION@TRIGGER "
+		       "(rate 0-100 kg/s), e.g. 0.002:600s@4h.", v);
+}
+
+static int
+set_value(struct parse *p, int ki, const char *v, int append)
+{
+	const struct key *k = &keys[ki];
+	char *base = (char *)p->m + k->off, *items[8], buf[512], *end, *c = NULL;
+	double x, box[4];
+	int i, n, rc;
+	unsigned bits;
+	unsigned long long u;
+
+	switch (k->type) {
+	case K_DOUBLE:
+		return set_double(p, k, v, (double *)base);
+	case K_INT:
+		if (set_double(p, k, v, &x) == 0)
+			return 0;
+		if (x != floor(x))
+			return fail(p, "%s.%s = %s must be a whole number between %g and %g.",
+				    k->section, k->name, v, k->lo, k->hi);
+		*(int *)base = (int)x;
+		return 1;
+	case K_U64:
+		errno = 0;
+		u = strtoull(v, &end, 0);
+		if (end == v || *end != '\0' || errno != 0 || v[0] == '-')
+			return fail(p, "%s.%s = '%s' must be a whole number from 0 to "
+				       "18446744073709551615.", k->section, k->name, v);
+		*(uint64_t *)base = u;
+		return 1;
+	case K_STRING:
+		if (strlen(v) >= sizeof p->m->launch.site)
+			return fail(p, "%s.%s is longer than %zu characters.", k->section, k->name,
+				    sizeof p->m->launch.site - 1);
+		snprintf(base, sizeof p->m->launch.site, "%s", v);
+		return 1;
+	case K_ENUM:
+		for (i = 0; k->names[i] != NULL; i++) {
+			if (strcmp(v, k->names[i]) == 0) {
+				*(int *)base = i;
+				return 1;
+			}
+		}
+		buf[0] = '\0';
+		for (i = 0, n = 0; k->names[i] != NULL; i++)
+			n += snprintf(buf + n, sizeof buf - n, "%s%s", i ? ", " : "", k->names[i]);
+		return fail(p, "%s.%s = '%s' is not allowed; the values are %s.", k->section, k->name,
+			    v, buf);
+	case K_TIME:
+		rc = bmc_time_parse(v, &p->m->launch.time, &p->m->launch.tz_offset_s, &c);
+		if (rc != BMC_OK) {
+			fail(p, "%s.%s: %s", k->section, k->name, c);
+			free(c);
+			return 0;
+		}
+		return 1;
+	case K_TERMINATION:
+		x = strtod(v, &end);
+		if (end != v && isfinite(x) && (strcmp(end, "m") == 0 || strcmp(end, "km") == 0)) {
+			x = strcmp(end, "km") == 0 ? x * 1000.0 : x;
+			if (x < 100 || x > 60000)
+				return fail(p, "flight.termination = %s: a termination altitude must "
+					       "be between 100 m and 60 km.", v);
+			p->m->flight.termination = BMC_TERM_ALTITUDE;
+			p->m->flight.termination_altitude_m = x;
+			return 1;
+		}
+		if (strchr(v, 'T') != NULL || strchr(v, '-') != NULL) {
+			if (bmc_time_parse(v, &p->m->flight.termination_time, NULL, &c) != BMC_OK) {
+				fail(p, "flight.termination: %s", c);
+				free(c);
+				return 0;
+			}
+			p->m->flight.termination = BMC_TERM_TIME;
+			return 1;
+		}
+		if (bmc_duration_parse(v, &x, &c) != BMC_OK || x <= 0 || x > 30 * 86400.0) {
+			free(c);
+			return fail(p, "flight.termination = '%s' is not allowed; write a duration "
+				       "after launch (5h, 300min, 18000s; up to 30 days), an ISO 8601 "
+				       "time with offset, or an altitude (25000m, 25km).", v);
+		}
+		p->m->flight.termination = BMC_TERM_DURATION;
+		p->m->flight.termination_duration_s = x;
+		return 1;
+	case K_SOURCES:
+		snprintf(buf, sizeof buf, "%s", v);
+		n = split_list(buf, items, 8);
+		bits = 0;
+		for (i = 0; i < n && i < 8; i++) {
+			if (strcmp(items[i], "lift") == 0)
+				bits |= BMC_SRC_LIFT;
+			else if (strcmp(items[i], "drag") == 0)
+				bits |= BMC_SRC_DRAG;
+			else if (strcmp(items[i], "wind") == 0)
+				bits |= BMC_SRC_WIND;
+			else if (strcmp(items[i], "volume") == 0)
+				bits |= BMC_SRC_VOLUME;
+			else if (strcmp(items[i], "all") == 0)
+				bits |= BMC_SRC_ALL;
+			else if (strcmp(items[i], "none") != 0)
+				return fail(p, "uncertainty.sources: '%s' is not a source; the sources "
+					       "are lift, drag, wind and volume (or all, none).",
+					    items[i]);
+		}
+		*(unsigned *)base = bits;
+		return 1;
+	case K_BOX:
+		snprintf(buf, sizeof buf, "%s", v);
+		n = split_list(buf, items, 4);
+		for (i = 0; i < n && i < 4; i++) {
+			if (parse_number(items[i], &box[i]) != 0 || !isfinite(box[i]))
+				n = -1;
+		}
+		if (n != 4 || box[0] < -90 || box[1] > 90 || box[0] >= box[1] || box[2] < -180 ||
+		    box[3] > 360 || box[2] >= box[3]) {
+			if (n == 4 && box[0] == 0 && box[1] == 0 && box[2] == 0 && box[3] == 0) {
+				memset(base, 0, 4 * sizeof(double));
+				return 1;
+			}
+			return fail(p, "uncertainty.wind_box = '%s' is not a box; write "
+				       "SOUTH,NORTH,WEST,EAST in degrees with south < north "
+				       "(-90..90) and west < east (-180..360), e.g. 33,37,122,132.", v);
+		}
+		memcpy(base, box, sizeof box);
+		return 1;
+	case K_FILES:
+		return set_files(p, k, v, append);
+	case K_ZONES:
+		return set_zones(p, k, v, append);
+	case K_BALLAST:
+	case K_VALVE:
+		return set_events(p, k, v, append);
+	}
+	return fail(p, "internal error: key %s.%s has no parser.", k->section, k->name);
+}
+
+static int
+is_list_type(int t)
+{
+	return t == K_FILES || t == K_ZONES || t == K_BALLAST || t == K_VALVE;
+}
+
+static int
+handler(void *user, const char *section, const char *name, const char *value)
+{
+	struct parse *p = user;
+	int ki, i, continuation;
+
+	if (p->status != BMC_OK)
+		return 0;
+	p->nkeys++;
+	if (section[0] == '\0')
+		return fail(p, "'%s' comes before any [section]; put it under its section, e.g. "
+			       "[launch].", name);
+	/* A section that comes back after another one is a duplicate. */
+	if (strcmp(section, p->last_section) != 0) {
+		for (i = 0; i < p->nsections; i++) {
+			if (strcmp(p->sections[i], section) == 0)
+				return fail(p, "the section [%s] appears twice; keep each section "
+					       "once.", section);
+		}
+		if (p->nsections < 16)
+			snprintf(p->sections[p->nsections++], 32, "%s", section);
+		snprintf(p->last_section, sizeof p->last_section, "%s", section);
+	}
+	if ((ki = find_key(section, name)) < 0)
+		return unknown_key(p, section, name);
+	continuation = p->line_indented && ki == p->last_key;
+	if (continuation && !is_list_type(keys[ki].type))
+		return fail(p, "%s.%s continues on an indented line; only lists (weather.files, "
+			       "[zones], [control]) may continue.", section, name);
+	if (!continuation && p->seen[ki] > 0)
+		return fail(p, "the key %s.%s is set twice (first on line %d); set each key once.",
+			    section, name, p->seen[ki]);
+	if (!continuation)
+		p->seen[ki] = p->line;
+	p->last_key = ki;
+	set_value(p, ki, value, continuation);
+	return p->status == BMC_OK;
+}
+
+/* fgets that counts lines, notices over-long lines and indented continuation lines. */
+static char *
+reader(char *str, int num, void *stream)
+{
+	struct parse *p = stream;
+	size_t n;
+
+	if (fgets(str, num, p->f) == NULL)
+		return NULL;
+	p->line++;
+	n = strlen(str);
+	if (n == (size_t)num - 1 && str[n - 1] != '\n' && !feof(p->f))
+		p->long_line = p->long_line ? p->long_line : p->line;
+	p->line_indented = str[0] == ' ' || str[0] == '\t';
+	return str;
+}
+
+static void
+init_parse(struct parse *p, struct bmc_mission *m, const char *file, char **cause)
+{
+	const char *slash;
+
+	memset(p, 0, sizeof *p);
+	p->m = m;
+	p->file = file;
+	p->cause = cause;
+	p->last_key = -1;
+	slash = strrchr(file, '/');
+	if (slash != NULL)
+		snprintf(p->dir, sizeof p->dir, "%.*s", (int)(slash - file), file);
+	else
+		snprintf(p->dir, sizeof p->dir, ".");
+}
+
+static int
+parse_file(const char *path, struct bmc_mission *m, char **cause)
+{
+	struct parse p;
+	int rc, c, binary = 0;
+	long n = 0;
+
+	init_parse(&p, m, path, cause);
+	if ((p.f = fopen(path, "r")) == NULL) {
+		bmc_cause_set(cause, "%s: cannot open the mission file: %s.", path, strerror(errno));
+		return BMC_EINPUT;
+	}
+	while ((c = fgetc(p.f)) != EOF) {
+		n++;
+		if (c == '\0')
+			binary = 1;
+	}
+	if (ferror(p.f) || binary || n == 0) {
+		fclose(p.f);
+		if (n == 0)
+			bmc_cause_set(cause, "%s: the mission file is empty; a mission needs at least "
+					     "a [launch] section (see balloonmc-mission(5)).", path);
+		else
+			bmc_cause_set(cause, "%s: not a text file (it holds NUL bytes or cannot be "
+					     "read); a mission is an INI text file.", path);
+		return BMC_EINPUT;
+	}
+	rewind(p.f);
+	rc = ini_parse_stream(reader, &p, handler, &p);
+	fclose(p.f);
+	if (p.status != BMC_OK)
+		return p.status;
+	if (p.long_line > 0) {
+		bmc_cause_set(cause, "%s:%d: the line is too long (at most %d characters).", path,
+			      p.long_line, INI_MAX_LINE - 2);
+		return BMC_EINPUT;
+	}
+	if (rc > 0) {
+		bmc_cause_set(cause, "%s:%d: not a '[section]' or 'key = value' line.", path, rc);
+		return BMC_EINPUT;
+	}
+	if (rc < 0) {
+		bmc_cause_set(cause, "%s: cannot read the mission file.", path);
+		return BMC_EINPUT;
+	}
+	if (p.nkeys == 0) {
+		bmc_cause_set(cause, "%s: the mission file sets no keys; a mission needs at least a "
+				     "[launch] section (see balloonmc-mission(5)).", path);
+		return BMC_EINPUT;
+	}
+	return BMC_OK;
+}
+
+int
+bmc_mission_set(struct bmc_mission *m, const char *dotted, const char *value, char **cause)
+{
+	struct parse p;
+	char section[64], label[256];
+	const char *dot = strchr(dotted, '.');
+	int ki;
+
+	snprintf(label, sizeof label, "--set %s", dotted);
+	init_parse(&p, m, label, cause);
+	if (m->path[0] != '\0') {
+		const char *slash = strrchr(m->path, '/');
+
+		if (slash != NULL)
+			snprintf(p.dir, sizeof p.dir, "%.*s", (int)(slash - m->path), m->path);
+	} else
+		p.dir[0] = '\0';
+	if (dot == NULL || dot == dotted || (size_t)(dot - dotted) >= sizeof section) {
+		bmc_cause_set(cause, "--set %s: write section.key=value, e.g. --set "
+				     "balloon.free_lift=0.12.", dotted);
+		return BMC_EINPUT;
+	}
+	snprintf(section, sizeof section, "%.*s", (int)(dot - dotted), dotted);
+	if ((ki = find_key(section, dot + 1)) < 0) {
+		unknown_key(&p, section, dot + 1);
+		return BMC_EINPUT;
+	}
+	set_value(&p, ki, value, 0);
+	return p.status;
+}
+
+int
+bmc_mission_validate(const struct bmc_mission *m, char **cause)
+{
+	const char *w = m->path[0] != '\0' ? m->path : "mission";
+
+	if (m->film.absorptivity + m->film.transmissivity > 1.0 + 1e-12) {
+		bmc_cause_set(cause, "%s: film.absorptivity + film.transmissivity = %g exceeds 1; "
+				     "the rest is the reflectivity and cannot be negative.", w,
+			      m->film.absorptivity + m->film.transmissivity);
+		return BMC_EINPUT;
+	}
+	if (m->film.absorptivity_ir + m->film.transmissivity_ir > 1.0 + 1e-12) {
+		bmc_cause_set(cause, "%s: film.absorptivity_ir + film.transmissivity_ir = %g exceeds "
+				     "1; they must leave a non-negative reflectivity.", w,
+			      m->film.absorptivity_ir + m->film.transmissivity_ir);
+		return BMC_EINPUT;
+	}
+	if (m->descent.parachute_drag_area_m2 == 0.0 && m->descent.sea_level_descent_rate_ms == 0.0) {
+		bmc_cause_set(cause, "%s: [descent] needs parachute_drag_area_m2 or "
+				     "sea_level_descent_rate_ms above 0.", w);
+		return BMC_EINPUT;
+	}
+	if (m->flight.termination == BMC_TERM_TIME && m->flight.termination_time <= m->launch.time) {
+		bmc_cause_set(cause, "%s: flight.termination is a time at or before the launch "
+				     "time; it must come after launch.time.", w);
+		return BMC_EINPUT;
+	}
+	if (m->weather.source == BMC_WX_GFS && m->weather.nfiles == 0) {
+		bmc_cause_set(cause, "%s: weather.source = gfs needs weather.files (one or more "
+				     "GRIB2 files).", w);
+		return BMC_EINPUT;
+	}
+	if (m->balloon.model == BMC_MODEL_KINEMATIC && m->balloon.float_altitude_m == 0.0 &&
+	    m->balloon.burst_altitude_m == 0.0) {
+		bmc_cause_set(cause, "%s: balloon.model = kinematic needs balloon.float_altitude_m or "
+				     "balloon.burst_altitude_m.", w);
+		return BMC_EINPUT;
+	}
+	if (m->uncertainty.wind_box[0] != 0 || m->uncertainty.wind_box[1] != 0 ||
+	    m->uncertainty.wind_box[2] != 0 || m->uncertainty.wind_box[3] != 0) {
+		const double *b = m->uncertainty.wind_box;
+		double lon = m->launch.longitude, lon2 = lon < 0 ? lon + 360 : lon - 360;
+
+		if (m->launch.latitude < b[0] || m->launch.latitude > b[1] ||
+		    ((lon < b[2] || lon > b[3]) && (lon2 < b[2] || lon2 > b[3]))) {
+			bmc_cause_set(cause, "%s: uncertainty.wind_box %g,%g,%g,%g does not contain "
+					     "the launch point (%g, %g).", w, b[0], b[1], b[2], b[3],
+				      m->launch.latitude, m->launch.longitude);
+			return BMC_EINPUT;
+		}
+	}
+	return BMC_OK;
+}
+
+int
+bmc_mission_load(const char *path, const char *const *overrides, int noverrides,
+		 struct bmc_mission *m, char **cause)
+{
+	char key[128];
+	const char *eq;
+	int i, rc;
+
+	bmc_mission_defaults(m);
+	if (path != NULL) {
+		snprintf(m->path, sizeof m->path, "%s", path);
+		if ((rc = parse_file(path, m, cause)) != BMC_OK)
+			return rc;
+	}
+	for (i = 0; i < noverrides; i++) {
+		eq = strchr(overrides[i], '=');
+		if (eq == NULL || (size_t)(eq - overrides[i]) >= sizeof key) {
+			bmc_cause_set(cause, "--set %s: write section.key=value, e.g. --set "
+					     "balloon.free_lift=0.12.", overrides[i]);
+			return BMC_EINPUT;
+		}
+		snprintf(key, sizeof key, "%.*s", (int)(eq - overrides[i]), overrides[i]);
+		if ((rc = bmc_mission_set(m, key, eq + 1, cause)) != BMC_OK)
+			return rc;
+	}
+	return bmc_mission_validate(m, cause);
+}
+
+int
+bmc_mission_get(const struct bmc_mission *m, const char *dotted, char *buf, int len)
+{
+	char section[64];
+	const char *dot = strchr(dotted, '.');
+	const struct key *k;
+	const char *base;
+	int ki, i, n;
+
+	if (dot == NULL || (size_t)(dot - dotted) >= sizeof section)
+		return BMC_EINPUT;
+	snprintf(section, sizeof section, "%.*s", (int)(dot - dotted), dotted);
+	if ((ki = find_key(section, dot + 1)) < 0)
+		return BMC_EINPUT;
+	k = &keys[ki];
+	base = (const char *)m + k->off;
+	switch (k->type) {
+	case K_DOUBLE:
+		snprintf(buf, len, "%.10g", *(const double *)base);
+		break;
+	case K_INT:
+		snprintf(buf, len, "%d", *(const int *)base);
+		break;
+	case K_U64:
+		snprintf(buf, len, "%llu", (unsigned long long)*(const uint64_t *)base);
+		break;
+	case K_STRING:
+		snprintf(buf, len, "%s", base);
+		break;
+	case K_ENUM:
+		snprintf(buf, len, "%s", k->names[*(const int *)base]);
+		break;
+	case K_TIME:
+		bmc_time_format(m->launch.time, m->launch.tz_offset_s, buf, len);
+		break;
+	case K_TERMINATION:
+		if (m->flight.termination == BMC_TERM_ALTITUDE)
+			snprintf(buf, len, "%gm", m->flight.termination_altitude_m);
+		else if (m->flight.termination == BMC_TERM_TIME)
+			bmc_time_format(m->flight.termination_time, m->launch.tz_offset_s, buf, len);
+		else if (fmod(m->flight.termination_duration_s, 3600.0) == 0.0)
+			snprintf(buf, len, "%gh", m->flight.termination_duration_s / 3600.0);
+		else
+			snprintf(buf, len, "%gs", m->flight.termination_duration_s);
+		break;
+	case K_SOURCES: {
+		static const char *const nm[] = { "lift", "drag", "wind", "volume" };
+		unsigned bits = *(const unsigned *)base;
+
+		buf[0] = '\0';
+		for (i = 0, n = 0; i < 4; i++) {
+			if (bits & (1u << i))
+				n += snprintf(buf + n, len - n, "%s%s", n ? "," : "", nm[i]);
+		}
+		if (n == 0)
+			snprintf(buf, len, "none");
+		break;
+	}
+	case K_BOX: {
+		const double *b = (const double *)base;
+
+		snprintf(buf, len, "%g,%g,%g,%g", b[0], b[1], b[2], b[3]);
+		break;
+	}
+	case K_FILES:
+		buf[0] = '\0';
+		for (i = 0, n = 0; i < m->weather.nfiles && n < len; i++)
+			n += snprintf(buf + n, len - n, "%s%s", i ? "," : "", m->weather.files[i]);
+		break;
+	default:
+		snprintf(buf, len, "(list)");
+		break;
+	}
+	return BMC_OK;
+}
+
+int
+bmc_mission_key_count(void)
+{
+	return NKEYS;
+}
+
+const struct bmc_mission_key_info *
+bmc_mission_key_at(int i)
+{
+	static char names[NKEYS][64];
+
+	if (i < 0 || i >= NKEYS)
+		return NULL;
+	if (key_info[i].key == NULL) {
+		snprintf(names[i], sizeof names[i], "%s.%s", keys[i].section, keys[i].name);
+		key_info[i].help = keys[i].help;
+		key_info[i].key = names[i];
+	}
+	return &key_info[i];
+}

@@ -1,0 +1,284 @@
+/* Interpolation in the decoded grid: bilinear in latitude/longitude, linear in geometric height
+ * (linear in log pressure), linear in time; the standard atmosphere's shape beyond the levels. */
+#include "config.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#include "balloonmc/atmosphere.h"
+#include "balloonmc/cause.h"
+#include "balloonmc/constants.h"
+#include "balloonmc/mission.h"
+#include "../io/grib.h"
+
+/* One column's values at a height. */
+struct colv {
+	double lnp, t, u, v, w;
+};
+
+/* The standard atmosphere at the sample's height, computed at most once per sample. */
+struct stdz {
+	int done;
+	double z, t, lnp;
+};
+
+static void
+stdz_get(struct stdz *s)
+{
+	struct bmc_atm a;
+
+	if (s->done)
+		return;
+	bmc_atm_standard(s->z, &a);
+	s->t = a.temperature_k;
+	s->lnp = log(a.pressure_pa);
+	s->done = 1;
+}
+
+int
+bmc_grid_locate(const struct bmc_grid *g, double lat, double lon, int *j, int *i, int *i1,
+		double *fy, double *fx)
+{
+	double y = (lat - g->lat0) / g->dlat, x, d;
+	int jj, ii;
+
+	if (!(y >= -1e-9 && y <= (double)(g->nlat - 1) + 1e-9) || !isfinite(lon))
+		return -1;
+	if (y < 0.0)
+		y = 0.0;
+	jj = (int)y;
+	if (jj > g->nlat - 2)
+		jj = g->nlat - 2;
+	*j = jj;
+	*fy = y - (double)jj;
+	if (*fy > 1.0)
+		*fy = 1.0;
+	d = fmod(lon - g->lon0, 360.0);
+	if (d < -1e-9)
+		d += 360.0;
+	if (d < 0.0)
+		d = 0.0;
+	if (d >= 360.0 - 1e-9 && !g->global_lon)
+		d -= 360.0;
+	x = d / g->dlon;
+	if (g->global_lon) {
+		if (x >= (double)g->nlon)
+			x -= (double)g->nlon;
+		ii = (int)x;
+		if (ii >= g->nlon)
+			ii = g->nlon - 1;
+		*i = ii;
+		*fx = x - (double)ii;
+		*i1 = ii + 1 == g->nlon ? 0 : ii + 1;
+		return 0;
+	}
+	if (x < -1e-9 || x > (double)(g->nlon - 1) + 1e-9)
+		return -1;
+	if (x < 0.0)
+		x = 0.0;
+	ii = (int)x;
+	if (ii > g->nlon - 2)
+		ii = g->nlon - 2;
+	*i = ii;
+	*fx = x - (double)ii;
+	if (*fx > 1.0)
+		*fx = 1.0;
+	*i1 = ii + 1;
+	return 0;
+}
+
+/* The column at one node interpolated to height z; *kg is the level guess (updated). du/dv are the
+ * node's perturbations per level or NULL; ground is the node's ground height. */
+static void
+column(const struct bmc_grid *g, const float *blk, const float *ext, double z, int *kg,
+       const float *du, const float *dv, double ground, struct stdz *sz, struct colv *o)
+{
+	const int n = g->nlev;
+	const float *zc = blk + BMC_GF_Z * n, *tc = blk + BMC_GF_T * n, *uc = blk + BMC_GF_U * n;
+	const float *vc = blk + BMC_GF_V * n, *wc = blk + BMC_GF_W * n;
+	int k = *kg;
+	double f, a;
+
+	if (z >= zc[n - 1]) {
+		/* Above the top: T and ln P follow the standard atmosphere's shape from the top
+		 * level; the wind is held at its top value. */
+		stdz_get(sz);
+		o->t = tc[n - 1] + (sz->t - ext[2]);
+		o->lnp = g->lnp[n - 1] + (sz->lnp - ext[3]);
+		o->u = uc[n - 1] + (du ? du[n - 1] : 0.0f);
+		o->v = vc[n - 1] + (dv ? dv[n - 1] : 0.0f);
+		o->w = wc[n - 1];
+		*kg = n - 2;
+		return;
+	}
+	if (z < zc[0]) {
+		/* Below the lowest level: the same for T and P; the wind decreases linearly to 0
+		 * at the ground. */
+		stdz_get(sz);
+		o->t = tc[0] + (sz->t - ext[0]);
+		o->lnp = g->lnp[0] + (sz->lnp - ext[1]);
+		a = zc[0] > ground ? (z - ground) / (zc[0] - ground) : 0.0;
+		if (a < 0.0)
+			a = 0.0;
+		o->u = a * (uc[0] + (du ? du[0] : 0.0f));
+		o->v = a * (vc[0] + (dv ? dv[0] : 0.0f));
+		o->w = a * wc[0];
+		*kg = 0;
+		return;
+	}
+	/* The largest k with zc[k] <= z, at most n - 2: unique, whatever the guess. */
+	if (k < 0 || k > n - 2)
+		k = 0;
+	while (k > 0 && zc[k] > z)
+		k--;
+	while (k < n - 2 && zc[k + 1] <= z)
+		k++;
+	*kg = k;
+	f = (z - zc[k]) / (zc[k + 1] - zc[k]);
+	o->lnp = g->lnp[k] + f * (g->lnp[k + 1] - g->lnp[k]);
+	o->t = tc[k] + f * (tc[k + 1] - tc[k]);
+	o->u = uc[k] + f * (uc[k + 1] - uc[k]);
+	o->v = vc[k] + f * (vc[k + 1] - vc[k]);
+	o->w = wc[k] + f * (wc[k + 1] - wc[k]);
+	if (du != NULL) {
+		o->u += du[k] + f * (du[k + 1] - du[k]);
+		o->v += dv[k] + f * (dv[k + 1] - dv[k]);
+	}
+}
+
+/* The perturbation table of node (j, i), or NULL outside the box. */
+static const float *
+pert_node(const struct bmc_grid *g, const struct bmc_wind_pert *p, int j, int i, const float *t)
+{
+	int jj = j - p->j0, ii = i - p->i0;
+
+	if (jj < 0 || jj >= p->nj)
+		return NULL;
+	if (ii < 0 && g->global_lon)
+		ii += g->nlon;
+	if (ii < 0 || ii >= p->ni)
+		return NULL;
+	return t + ((size_t)jj * p->ni + ii) * p->nk;
+}
+
+/* The four corners at one time and member, combined bilinearly. */
+static void
+slice(const struct bmc_grid *g, const struct bmc_wind_pert *p, int it, int im, int j, int i,
+      int i1, double fy, double fx, double z, int *kg, struct stdz *sz, struct colv *o)
+{
+	const size_t nb = (size_t)BMC_GF_N * g->nlev;
+	const size_t base = ((size_t)it * g->nmem + im) * g->nlat;
+	const int jj[4] = { j, j, j + 1, j + 1 }, ii[4] = { i, i1, i, i1 };
+	const double wgt[4] = { (1 - fy) * (1 - fx), (1 - fy) * fx, fy * (1 - fx), fy * fx };
+	int c, k0 = *kg, k, first = 1;
+	struct colv cv;
+
+	o->lnp = o->t = o->u = o->v = o->w = 0.0;
+	for (c = 0; c < 4; c++) {
+		size_t node = (base + jj[c]) * g->nlon + ii[c];
+		const float *du = NULL, *dv = NULL;
+		double ground = g->orog ? g->orog[(size_t)jj[c] * g->nlon + ii[c]] : 0.0;
+
+		if (wgt[c] == 0.0)
+			continue;
+		if (p != NULL && p->on_grid && p->drawn) {
+			du = pert_node(g, p, jj[c], ii[c], p->du);
+			dv = du ? pert_node(g, p, jj[c], ii[c], p->dv) : NULL;
+		}
+		k = k0;
+		column(g, g->col + node * nb, g->ext + node * 4, z, &k, du, dv, ground, sz, &cv);
+		if (first)
+			*kg = k;
+		first = 0;
+		o->lnp += wgt[c] * cv.lnp;
+		o->t += wgt[c] * cv.t;
+		o->u += wgt[c] * cv.u;
+		o->v += wgt[c] * cv.v;
+		o->w += wgt[c] * cv.w;
+	}
+}
+
+int
+bmc_grid_sample(const struct bmc_grid *g, const struct bmc_wind_pert *p, struct bmc_wx_cursor *cur,
+		double lat, double lon, double z_m, double t, struct bmc_wx *out)
+{
+	struct bmc_wx_cursor local = { 0 };
+	struct stdz sz = { 0 };
+	struct colv a, b;
+	int j, i, i1, it = 0, im, kg;
+	double fy, fx, wt = 0.0;
+
+	if (cur == NULL)
+		cur = &local;
+	if (!(z_m >= -2000.0 && z_m <= 200000.0) || !isfinite(t))
+		return BMC_EFAIL;
+	if (bmc_grid_locate(g, lat, lon, &j, &i, &i1, &fy, &fx) != 0)
+		return BMC_EFAIL;
+	if (g->ntime > 1) {
+		if (t < g->times[0] || t > g->times[g->ntime - 1])
+			return BMC_EFAIL;
+		it = cur->valid ? cur->itime : 0;
+		if (it < 0 || it > g->ntime - 2)
+			it = 0;
+		while (it > 0 && g->times[it] > t)
+			it--;
+		while (it < g->ntime - 2 && g->times[it + 1] <= t)
+			it++;
+		wt = (t - g->times[it]) / (g->times[it + 1] - g->times[it]);
+	}
+	im = p != NULL && p->mode == BMC_WIND_ENSEMBLE && p->drawn ? p->member : cur->member;
+	if (im < 0 || im >= g->nmem)
+		im = 0;
+	sz.z = z_m;
+	kg = cur->valid ? cur->ilev_lo : 0;
+	slice(g, p, it, im, j, i, i1, fy, fx, z_m, &kg, &sz, &a);
+	if (wt > 0.0) {
+		slice(g, p, it + 1, im, j, i, i1, fy, fx, z_m, &kg, &sz, &b);
+		a.lnp += wt * (b.lnp - a.lnp);
+		a.t += wt * (b.t - a.t);
+		a.u += wt * (b.u - a.u);
+		a.v += wt * (b.v - a.v);
+		a.w += wt * (b.w - a.w);
+	}
+	if (p != NULL && !p->on_grid && p->drawn && p->mode != BMC_WIND_ENSEMBLE) {
+		double du, dv;
+
+		bmc_wind_pert_eval(p, lat, lon, z_m, &du, &dv);
+		a.u += du;
+		a.v += dv;
+	}
+	cur->ilat = j;
+	cur->ilon = i;
+	cur->itime = it;
+	cur->ilev_lo = kg;
+	cur->ilev_hi = kg + 1;
+	cur->valid = 1;
+	out->u_ms = a.u;
+	out->v_ms = a.v;
+	out->w_ms = a.w;
+	out->temperature_k = a.t;
+	out->pressure_pa = exp(a.lnp);
+	out->density_kgm3 = out->pressure_pa / (BMC_R_AIR * a.t);
+	return BMC_OK;
+}
+
+int
+bmc_grid_ground(const struct bmc_grid *g, double lat, double lon, double *ground_m, double *land)
+{
+	int j, i, i1;
+	double fy, fx;
+	size_t r0, r1;
+
+	if (bmc_grid_locate(g, lat, lon, &j, &i, &i1, &fy, &fx) != 0)
+		return BMC_EFAIL;
+	r0 = (size_t)j * g->nlon;
+	r1 = r0 + g->nlon;
+#define BILIN(a) ((1 - fy) * ((1 - fx) * (a)[r0 + i] + fx * (a)[r0 + i1]) + \
+		  fy * ((1 - fx) * (a)[r1 + i] + fx * (a)[r1 + i1]))
+	*ground_m = g->orog ? BILIN(g->orog) : 0.0;
+	*land = g->lsm ? BILIN(g->lsm) : -1.0;
+#undef BILIN
+	if (*land > 1.0)
+		*land = 1.0;
+	return BMC_OK;
+}

@@ -1,0 +1,84 @@
+/* Private to the weather module (weather.c, weather_grid.c, wind_perturb.c, grib.c): the decoded
+ * grid, the weather object and the perturbation workspace. Nothing outside these files uses it. */
+#ifndef BMC_GRIB_H
+#define BMC_GRIB_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "balloonmc/weather.h"
+
+/* Per node, per valid time and member, a block of BMC_GF_N * nlev floats: z[nlev], t[nlev], ... */
+enum bmc_grid_field { BMC_GF_Z, BMC_GF_T, BMC_GF_U, BMC_GF_V, BMC_GF_W, BMC_GF_N };
+
+/* A regular lat/lon grid decoded into floats, rows south to north, columns west to east,
+ * levels from the highest pressure (lowest height) up. */
+struct bmc_grid {
+	int nlat, nlon, nlev, ntime, nmem;
+	double lat0, dlat;       /* latitude of row 0 and the (positive) row step */
+	double lon0, dlon;       /* longitude of column 0 (the data's convention) and the column step */
+	int global_lon;          /* nlon * dlon == 360: columns wrap */
+	double *lev_pa;          /* nlev pressures, decreasing */
+	double *lnp;             /* log(lev_pa) */
+	double *times;           /* ntime valid times (s since the epoch), increasing */
+	int *members;            /* nmem perturbation numbers, increasing */
+	float *col;              /* [time][member][lat][lon] blocks of BMC_GF_N * nlev floats */
+	/* Per [time][member][lat][lon]: the standard atmosphere at the lowest and the top level's
+	 * height, for the extensions: t_bot, lnp_bot, t_top, lnp_top. */
+	float *ext;
+	float *orog;             /* [lat][lon] metres, or NULL */
+	float *lsm;              /* [lat][lon] 0..1, or NULL */
+	int has_w;
+	char first_file[256];    /* for messages */
+	int nfiles;
+};
+
+enum bmc_weather_kind { BMC_WK_STANDARD, BMC_WK_UNIFORM, BMC_WK_GRID };
+
+struct bmc_weather {
+	int kind;
+	double wind_east_ms, wind_north_ms;
+	struct bmc_grid *grid;   /* BMC_WK_GRID only */
+	char warning[320];       /* the steady-field warning, made once at load */
+};
+
+/* A lattice of perturbation nodes: lat/lon regular, heights either per grid node (paper mode on a
+ * grid: the table is indexed like the grid's nodes inside the box) or fixed (synthetic lattices). */
+struct bmc_wind_pert {
+	int mode;                /* enum bmc_wind_mode */
+	int on_grid;             /* paper mode on gridded data: du/dv are added to the node columns */
+	int drawn;
+	/* The box in node indices (on_grid) or the synthetic lattice. */
+	int j0, i0, nj, ni, nk;  /* on_grid: rows j0..j0+nj-1, columns i0.. (mod nlon), nk = nlev */
+	double lat0, dlat, lon0, dlon; /* synthetic lattice */
+	double *zk;              /* synthetic lattice: nk heights (m), increasing */
+	double *maxu, *maxv;     /* paper: per level, max |u| and |v| over the box */
+	float *du, *dv;          /* [j][i][k] */
+	/* correlated: the field's parameters */
+	double sd_ms, length_km, height_m, fraction;
+	double box[4];
+	/* ensemble */
+	int member;              /* the index of the weather member drawn */
+	int nmem;
+};
+
+/* Reads the files into a grid; fills cause with a sentence naming the file on failure. */
+int bmc_grib_load(const char *const *files, int nfiles, struct bmc_grid **out, char **cause);
+void bmc_grid_free(struct bmc_grid *g);
+/* Writes a time as YYYY-MM-DDTHH:MMZ. */
+void bmc_grib_time_text(double t, char *buf, size_t len);
+
+/* Grid sampling (weather_grid.c). */
+int bmc_grid_sample(const struct bmc_grid *g, const struct bmc_wind_pert *p,
+		    struct bmc_wx_cursor *cur, double lat, double lon, double z_m, double t,
+		    struct bmc_wx *out);
+/* Horizontal position in the grid: row/column and fractions; 0, or -1 outside. */
+int bmc_grid_locate(const struct bmc_grid *g, double lat, double lon, int *j, int *i, int *i1,
+		    double *fy, double *fx);
+int bmc_grid_ground(const struct bmc_grid *g, double lat, double lon, double *ground_m,
+		    double *land);
+/* The perturbation of a synthetic lattice at a point (added to u, v). */
+void bmc_wind_pert_eval(const struct bmc_wind_pert *p, double lat, double lon, double z_m,
+			double *du, double *dv);
+
+#endif

@@ -1,0 +1,87 @@
+/* The status line (progress bar with members done, rate and time left, or the last message) and
+ * the key line under it. */
+#include "config.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "tui.h"
+
+static void
+format_eta(double s, char *buf, size_t len)
+{
+	if (s < 0 || s > 360000)
+		snprintf(buf, len, "--");
+	else if (s < 60)
+		snprintf(buf, len, "%.0fs", s);
+	else if (s < 3600)
+		snprintf(buf, len, "%dm%02ds", (int)s / 60, (int)s % 60);
+	else
+		snprintf(buf, len, "%dh%02dm", (int)s / 3600, ((int)s % 3600) / 60);
+}
+
+/* While a job runs: "[#####     ] 1234/10000 members  1520/s  6s left"; else the message. */
+void
+bmc_tui_progress_draw(struct bmc_tui *t, int y, int w)
+{
+	char text[256], eta[32];
+	int x = 0;
+
+	bmc_tui_fill(y, 0, 1, w, BMC_ROLE_STATUS);
+	if (t->thread_live) {
+		int done = atomic_load_explicit(&t->job.done, memory_order_acquire);
+		int total = atomic_load_explicit(&t->job.total, memory_order_relaxed);
+		double el = bmc_tui_now() - t->job.t0;
+		double rate = el > 0 ? done / el : 0;
+		int barw, fill, i;
+
+		format_eta(rate > 0 ? (total - done) / rate : -1, eta, sizeof eta);
+		snprintf(text, sizeof text, " %d/%d members  %.0f/s  %s left%s", done, total, rate, eta,
+			 t->job.cancel ? "  cancelling" : "");
+		barw = w - (int)strlen(text) - 14;
+		if (barw > 40)
+			barw = 40;
+		bmc_tui_put(y, 0, w, BMC_ROLE_STATUS, "%s",
+			    t->job.kind == BMC_JOB_RUN ? " Running " : " Sensitiv ");
+		x = 10;
+		if (barw >= 5) {
+			fill = total > 0 ? (int)((double)barw * done / total) : 0;
+			bmc_tui_put(y, x, 1, BMC_ROLE_STATUS, "[");
+			for (i = 0; i < barw; i++)
+				bmc_tui_put(y, x + 1 + i, 1, i < fill ? BMC_ROLE_BAR : BMC_ROLE_STATUS,
+					    "%c", i < fill ? '#' : '.');
+			bmc_tui_put(y, x + 1 + barw, 1, BMC_ROLE_STATUS, "]");
+			x += barw + 2;
+		}
+		bmc_tui_put(y, x, w - x, BMC_ROLE_STATUS, "%s", text);
+		return;
+	}
+	if (t->msg[0] != '\0') {
+		int role = t->msg_role == BMC_ROLE_NORMAL || t->msg_role == BMC_ROLE_OK ? BMC_ROLE_STATUS
+											  : t->msg_role;
+
+		bmc_tui_put(y, 0, w, role, " %s", t->msg);
+		x = (int)strlen(t->msg) + 2;
+	}
+	if (bmc_tui_run_stale(t) || bmc_tui_sens_stale(t)) {
+		const char *s = " STALE: parameters changed, r reruns ";
+
+		if (x + (int)strlen(s) < w)
+			bmc_tui_put(y, w - (int)strlen(s), (int)strlen(s), BMC_ROLE_STALE, "%s", s);
+	}
+}
+
+void
+bmc_tui_keys_draw(struct bmc_tui *t, int y, int w)
+{
+	const char *keys;
+
+	if (t->form.editing)
+		keys = " Enter accept  Esc cancel  Backspace delete  ^U clear";
+	else if (w >= 100)
+		keys = " r run  S sensitivity  c cancel  e edit  Tab/1-6 view  +/- zoom  arrows pan  "
+		       "0 fit  w write report  ? help  q quit";
+	else
+		keys = " r run S sens c cancel e edit Tab view +- zoom w write ? help q quit";
+	bmc_tui_put(y, 0, w, BMC_ROLE_NORMAL, "%s", keys);
+}

@@ -1,0 +1,52 @@
+# Shared helpers for the shell tests: source with . "$BMC_SRCDIR/tests/cli/lib.sh".
+set -u
+: "${BMC_BIN:?BMC_BIN is not set (run through make check)}"
+: "${BMC_SRCDIR:?BMC_SRCDIR is not set (run through make check)}"
+T=$(mktemp -d "${TMPDIR:-/tmp}/bmc-test.XXXXXX")
+trap 'rm -rf "$T"' EXIT INT TERM
+MISSIONS="$BMC_SRCDIR/share/balloonmc/missions"
+failures=0
+
+fail() {
+	echo "FAIL: $*" >&2
+	failures=$((failures + 1))
+}
+
+pass() {
+	echo "ok: $*"
+}
+
+# expect_exit CODE cmd...: runs cmd, stdout in $T/out, stderr in $T/err, checks its status.
+expect_exit() {
+	want=$1
+	shift
+	"$@" >"$T/out" 2>"$T/err"
+	got=$?
+	if [ "$got" -ne "$want" ]; then
+		fail "'$*' exited $got, expected $want; stderr: $(head -c 400 "$T/err")"
+		return 1
+	fi
+	return 0
+}
+
+# expect_err PATTERN: the last command's stderr matches the extended regex.
+expect_err() {
+	if ! grep -Eq -- "$1" "$T/err"; then
+		fail "stderr does not match '$1': $(head -c 400 "$T/err")"
+		return 1
+	fi
+	return 0
+}
+
+# json_get EXPR: evaluates a Python expression on the JSON in $T/out as j.
+json_get() {
+	"${PYTHON3:-python3}" -c "import json,sys; j=json.load(open('$T/out')); print($1)"
+}
+
+finish() {
+	if [ "$failures" -ne 0 ]; then
+		echo "$failures check(s) failed" >&2
+		exit 1
+	fi
+	exit 0
+}

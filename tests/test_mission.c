@@ -1,0 +1,293 @@
+/* Mission file: parsing, ranges, overrides, errors that name the file, line and key. */
+#include "config.h"
+
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "balloonmc/cause.h"
+#include "balloonmc/mission.h"
+#include "balloonmc/timeutil.h"
+
+static char tmpdir[] = "/tmp/bmc-mission-XXXXXX";
+
+static const char *
+write_file(const char *name, const char *text)
+{
+	static char path[512];
+	FILE *f;
+
+	snprintf(path, sizeof path, "%s/%s", tmpdir, name);
+	f = fopen(path, "w");
+	ck_assert_ptr_nonnull(f);
+	fputs(text, f);
+	fclose(f);
+	return path;
+}
+
+/* Loads text as a mission; returns the status and leaves the cause in *cause. */
+static int
+load_text(const char *text, struct bmc_mission *m, char **cause)
+{
+	return bmc_mission_load(write_file("m.ini", text), NULL, 0, m, cause);
+}
+
+START_TEST(test_table1_file)
+{
+	struct bmc_mission m;
+	char *cause = NULL, path[1024];
+
+	snprintf(path, sizeof path, "%s/missions/table1.ini", BMC_SRCDATADIR);
+	ck_assert_int_eq(bmc_mission_load(path, NULL, 0, &m, &cause), BMC_OK);
+	ck_assert_str_eq(m.launch.site, "Goheung");
+	ck_assert_double_eq_tol(m.launch.latitude, 34.623593, 1e-9);
+	ck_assert_double_eq_tol(m.launch.longitude, 127.185920, 1e-9);
+	/* 2015-06-30T06:00+09:00 is 2015-06-29T21:00Z = 1435611600 s (date -d). */
+	ck_assert_double_eq_tol(m.launch.time, 1435611600.0, 1e-6);
+	ck_assert_int_eq(m.launch.tz_offset_s, 9 * 3600);
+	ck_assert_double_eq_tol(m.balloon.payload_mass_kg, 10.0, 1e-12);
+	ck_assert_double_eq_tol(m.balloon.film_thickness_m, 20e-6, 1e-18);
+	ck_assert_double_eq_tol(m.balloon.film_density_kgm3, 940.0, 1e-12);
+	ck_assert_double_eq_tol(m.balloon.free_lift, 0.10, 1e-12);
+	ck_assert_double_eq_tol(m.balloon.virtual_mass_coefficient, 0.37, 1e-12);
+	ck_assert_int_eq(m.flight.termination, BMC_TERM_DURATION);
+	ck_assert_double_eq_tol(m.flight.termination_duration_s, 18000.0, 1e-9);
+	ck_assert_int_eq(m.weather.source, BMC_WX_STANDARD);
+	ck_assert_uint_eq(m.uncertainty.sources, BMC_SRC_ALL);
+	ck_assert_double_eq_tol(m.uncertainty.wind_box[3], 132.0, 1e-12);
+	ck_assert_ptr_null(cause);
+}
+END_TEST
+
+START_TEST(test_default_file_resolves_weather)
+{
+	struct bmc_mission m;
+	char *cause = NULL, path[1024];
+
+	ck_assert_int_eq(bmc_mission_resolve("default", path, sizeof path, &cause), BMC_OK);
+	ck_assert_int_eq(bmc_mission_load(path, NULL, 0, &m, &cause), BMC_OK);
+	ck_assert_int_eq(m.weather.source, BMC_WX_GFS);
+	ck_assert_int_eq(m.weather.nfiles, 1);
+	ck_assert_int_eq(access(m.weather.files[0], R_OK), 0);
+	/* 2011-10-11T09:00+09:00 = 2011-10-11T00:00Z = 1318291200 s. */
+	ck_assert_double_eq_tol(m.launch.time, 1318291200.0, 1e-6);
+}
+END_TEST
+
+START_TEST(test_overrides)
+{
+	struct bmc_mission m;
+	char *cause = NULL, buf[128];
+	const char *sets[] = { "balloon.free_lift=0.123", "flight.termination=25km",
+			       "uncertainty.sources=lift,wind", "launch.time=2015-06-30T00:30Z" };
+
+	ck_assert_int_eq(bmc_mission_load(write_file("o.ini", "[launch]\nsite = X\n"), sets, 4, &m,
+					  &cause), BMC_OK);
+	ck_assert_double_eq_tol(m.balloon.free_lift, 0.123, 1e-12);
+	ck_assert_int_eq(m.flight.termination, BMC_TERM_ALTITUDE);
+	ck_assert_double_eq_tol(m.flight.termination_altitude_m, 25000.0, 1e-9);
+	ck_assert_uint_eq(m.uncertainty.sources, BMC_SRC_LIFT | BMC_SRC_WIND);
+	ck_assert_int_eq(m.launch.tz_offset_s, 0);
+	ck_assert_int_eq(bmc_mission_get(&m, "uncertainty.sources", buf, sizeof buf), BMC_OK);
+	ck_assert_str_eq(buf, "lift,wind");
+	ck_assert_int_eq(bmc_mission_get(&m, "launch.time", buf, sizeof buf), BMC_OK);
+	ck_assert_str_eq(buf, "2015-06-30T00:30:00Z");
+}
+END_TEST
+
+START_TEST(test_termination_forms)
+{
+	struct bmc_mission m;
+	char *cause = NULL;
+
+	ck_assert_int_eq(load_text("[flight]\ntermination = 90min\n", &m, &cause), BMC_OK);
+	ck_assert_double_eq_tol(m.flight.termination_duration_s, 5400.0, 1e-9);
+	ck_assert_int_eq(load_text("[flight]\ntermination = 2015-06-30T11:00+09:00\n", &m, &cause),
+			 BMC_OK);
+	ck_assert_int_eq(m.flight.termination, BMC_TERM_TIME);
+	ck_assert_double_eq_tol(m.flight.termination_time - m.launch.time, 5 * 3600.0, 1e-6);
+	ck_assert_int_eq(load_text("[flight]\ntermination = 2015-06-30T05:00+09:00\n", &m, &cause),
+			 BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "after launch.time"));
+	bmc_cause_free(&cause);
+}
+END_TEST
+
+START_TEST(test_control_events)
+{
+	struct bmc_mission m;
+	char *cause = NULL;
+
+	ck_assert_int_eq(load_text("[control]\nballast = 1.5@3h, 2kg@25km\nvalve = 0.002:600s@4h\n",
+				   &m, &cause), BMC_OK);
+	ck_assert_int_eq(m.control.nevents, 3);
+	ck_assert_int_eq(m.control.events[0].kind, BMC_EVENT_BALLAST);
+	ck_assert_double_eq_tol(m.control.events[0].time_s, 10800.0, 1e-9);
+	ck_assert_int_eq(m.control.events[1].by_altitude, 1);
+	ck_assert_double_eq_tol(m.control.events[1].altitude_m, 25000.0, 1e-9);
+	ck_assert_int_eq(m.control.events[2].kind, BMC_EVENT_VALVE);
+	ck_assert_double_eq_tol(m.control.events[2].rate_kgs, 0.002, 1e-12);
+	ck_assert_double_eq_tol(m.control.events[2].duration_s, 600.0, 1e-12);
+	ck_assert_int_eq(load_text("[control]\nballast = 1.5\n", &m, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "MASS_KG@TRIGGER"));
+	bmc_cause_free(&cause);
+}
+END_TEST
+
+/* Each bad input: the status, and the words the message must hold. */
+static const struct {
+	const char *text;
+	const char *words[3];
+} bad[] = {
+	{ "[balloon]\npayload_mas_kg = 10\n", { "m.ini:2", "payload_mas_kg", "did you mean 'payload_mass_kg'" } },
+	{ "[balloon]\npayload_mass_kg = -3\n", { "m.ini:2", "balloon.payload_mass_kg", "more than 0" } },
+	{ "[launch]\ntime = 2015-06-30T06:00\n", { "m.ini:2", "launch.time", "no UTC offset" } },
+	{ "[launch]\nlatitude = nan\n", { "m.ini:2", "launch.latitude", "NaN" } },
+	{ "[launch]\nlatitude = inf\n", { "m.ini:2", "NaN and infinite" , "between -90 and 90" } },
+	{ "[launch]\nlatitude = north\n", { "m.ini:2", "not a number", "between -90 and 90" } },
+	{ "[launch]\nlatitude = 1\nlatitude = 2\n", { "m.ini:3", "set twice", "line 2" } },
+	{ "[launch]\nsite = a\n[balloon]\nfree_lift = 0.1\n[launch]\nlatitude = 3\n", { "m.ini:6", "[launch] appears twice", "" } },
+	{ "[rocket]\nthrust = 3\n", { "m.ini:2", "unknown section [rocket]", "[launch]" } },
+	{ "[balloon]\ngas = neon\n", { "m.ini:2", "balloon.gas", "helium, hydrogen" } },
+	{ "[uncertainty]\nsources = lift,heat\n", { "m.ini:2", "'heat' is not a source", "volume" } },
+	{ "[uncertainty]\nwind_box = 37,33,122,132\n", { "m.ini:2", "wind_box", "south < north" } },
+	{ "[uncertainty]\nmembers = 2.5\n", { "m.ini:2", "whole number", "" } },
+	{ "[weather]\nsource = gfs\nfiles = /nonexistent/*.grib2\n", { "m.ini:3", "matches no file", "" } },
+	{ "[weather]\nsource = gfs\n", { "weather.files", "needs", "" } },
+	{ "just text\n", { "m.ini:1", "not a '[section]'", "" } },
+	{ "[film]\nabsorptivity = 0.5\ntransmissivity = 0.6\n", { "exceeds 1", "reflectivity", "" } },
+	{ "; only a comment\n", { "sets no keys", "[launch]", "" } },
+	{ "[flight]\ntermination = soon\n", { "m.ini:2", "flight.termination", "duration" } },
+};
+
+START_TEST(test_bad_inputs)
+{
+	struct bmc_mission m;
+	char *cause = NULL;
+	int w;
+
+	ck_assert_int_eq(load_text(bad[_i].text, &m, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(cause);
+	for (w = 0; w < 3; w++) {
+		if (bad[_i].words[w][0] != '\0' && strstr(cause, bad[_i].words[w]) == NULL)
+			ck_abort_msg("case %d: '%s' lacks '%s'", _i, cause, bad[_i].words[w]);
+	}
+	bmc_cause_free(&cause);
+}
+END_TEST
+
+START_TEST(test_missing_and_empty_and_binary)
+{
+	struct bmc_mission m;
+	char *cause = NULL, path[600];
+	FILE *f;
+
+	ck_assert_int_eq(bmc_mission_load("/nonexistent/x.ini", NULL, 0, &m, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "/nonexistent/x.ini: cannot open"));
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_mission_resolve("nosuchmission", path, sizeof path, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "'default' and 'table1'"));
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(load_text("", &m, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "empty"));
+	bmc_cause_free(&cause);
+	snprintf(path, sizeof path, "%s/bin.ini", tmpdir);
+	f = fopen(path, "wb");
+	fwrite("[launch]\n\0\1\2", 1, 12, f);
+	fclose(f);
+	ck_assert_int_eq(bmc_mission_load(path, NULL, 0, &m, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "not a text file"));
+	bmc_cause_free(&cause);
+}
+END_TEST
+
+START_TEST(test_bad_override)
+{
+	struct bmc_mission m;
+	char *cause = NULL;
+	const char *s1[] = { "balloon.free_lift" };
+	const char *s2[] = { "balloon.drag=0.4" };
+	const char *s3[] = { "balloon.drag_coefficient=-1" };
+	const char *p = write_file("ok.ini", "[launch]\nsite = X\n");
+
+	ck_assert_int_eq(bmc_mission_load(p, s1, 1, &m, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "section.key=value"));
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_mission_load(p, s2, 1, &m, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "--set balloon.drag: unknown key 'drag'"));
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_mission_load(p, s3, 1, &m, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "--set balloon.drag_coefficient: balloon.drag_coefficient = -1 is out of range"));
+	bmc_cause_free(&cause);
+}
+END_TEST
+
+START_TEST(test_time_parse)
+{
+	double t;
+	int off;
+	char *cause = NULL, buf[64];
+
+	/* Reference epoch seconds from GNU date -d '...' +%s. */
+	ck_assert_int_eq(bmc_time_parse("2000-01-01T00:00:00Z", &t, &off, &cause), BMC_OK);
+	ck_assert_double_eq(t, 946684800.0);
+	ck_assert_int_eq(bmc_time_parse("2016-02-29T23:59:30.5-03:30", &t, &off, &cause), BMC_OK);
+	ck_assert_double_eq_tol(t, 1456802970.5, 1e-6);
+	ck_assert_int_eq(off, -(3 * 3600 + 1800));
+	bmc_time_format(t, off, buf, sizeof buf);
+	ck_assert_str_eq(buf, "2016-02-29T23:59:31-03:30");
+	ck_assert_int_eq(bmc_time_parse("2015-02-29T00:00Z", &t, &off, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_time_parse("2015-06-30 06:00+0900", &t, &off, &cause), BMC_OK);
+	ck_assert_double_eq(t, 1435611600.0);
+}
+END_TEST
+
+START_TEST(test_key_table)
+{
+	int i, n = bmc_mission_key_count();
+
+	ck_assert_int_ge(n, 50);
+	for (i = 0; i < n; i++)
+		ck_assert_ptr_nonnull(strchr(bmc_mission_key_at(i)->key, '.'));
+	ck_assert_ptr_null(bmc_mission_key_at(n));
+}
+END_TEST
+
+int
+main(void)
+{
+	Suite *s = suite_create("mission");
+	TCase *tc = tcase_create("core");
+	SRunner *sr;
+	int failed;
+
+	if (mkdtemp(tmpdir) == NULL)
+		return EXIT_FAILURE;
+	tcase_add_test(tc, test_table1_file);
+	tcase_add_test(tc, test_default_file_resolves_weather);
+	tcase_add_test(tc, test_overrides);
+	tcase_add_test(tc, test_termination_forms);
+	tcase_add_test(tc, test_control_events);
+	tcase_add_loop_test(tc, test_bad_inputs, 0, (int)(sizeof bad / sizeof bad[0]));
+	tcase_add_test(tc, test_missing_and_empty_and_binary);
+	tcase_add_test(tc, test_bad_override);
+	tcase_add_test(tc, test_time_parse);
+	tcase_add_test(tc, test_key_table);
+	suite_add_tcase(s, tc);
+	sr = srunner_create(s);
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	{
+		char cmd[600];
+
+		snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+		if (system(cmd) != 0)
+			fprintf(stderr, "could not remove %s\n", tmpdir);
+	}
+	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
