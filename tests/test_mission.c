@@ -246,14 +246,39 @@ START_TEST(test_time_parse)
 }
 END_TEST
 
-START_TEST(test_key_table)
+/* Every key of the table is documented in balloonmc-mission(5), under its section. */
+START_TEST(test_key_table_documented)
 {
 	int i, n = bmc_mission_key_count();
+	char path[1024], want[128], section[64], *text, *sec, *next;
+	const char *key, *dot;
+	long len;
+	FILE *f;
 
 	ck_assert_int_ge(n, 50);
-	for (i = 0; i < n; i++)
-		ck_assert_ptr_nonnull(strchr(bmc_mission_key_at(i)->key, '.'));
+	snprintf(path, sizeof path, "%s/../../man/balloonmc-mission.5", BMC_SRCDATADIR);
+	f = fopen(path, "r");
+	ck_assert_ptr_nonnull(f);
+	fseek(f, 0, SEEK_END);
+	len = ftell(f);
+	rewind(f);
+	text = calloc(1, len + 1);
+	ck_assert_uint_eq(fread(text, 1, len, f), (size_t)len);
+	fclose(f);
+	for (i = 0; i < n; i++) {
+		key = bmc_mission_key_at(i)->key;
+		dot = strchr(key, '.');
+		ck_assert_ptr_nonnull(dot);
+		snprintf(section, sizeof section, ".SH \"[%.*s]\"", (int)(dot - key), key);
+		sec = strstr(text, section);
+		ck_assert_msg(sec != NULL, "no section %s in the man page", section);
+		next = strstr(sec + 4, "\n.SH ");
+		snprintf(want, sizeof want, ".BR %s ", dot + 1);
+		ck_assert_msg(strstr(sec, want) != NULL && strstr(sec, want) < (next ? next : sec + strlen(sec)),
+			      "the key %s is not documented in balloonmc-mission(5)", key);
+	}
 	ck_assert_ptr_null(bmc_mission_key_at(n));
+	free(text);
 }
 END_TEST
 
@@ -276,7 +301,7 @@ main(void)
 	tcase_add_test(tc, test_missing_and_empty_and_binary);
 	tcase_add_test(tc, test_bad_override);
 	tcase_add_test(tc, test_time_parse);
-	tcase_add_test(tc, test_key_table);
+	tcase_add_test(tc, test_key_table_documented);
 	suite_add_tcase(s, tc);
 	sr = srunner_create(s);
 	srunner_run_all(sr, CK_NORMAL);

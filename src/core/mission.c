@@ -417,8 +417,12 @@ parse_number(const char *v, double *out)
 static void
 range_text(const struct key *k, char *buf, size_t len)
 {
-	snprintf(buf, len, "%s%s%g and %g%s", k->flags & ZERO_OK ? "0, or between " : "between ",
-		 k->flags & LO_OPEN ? "more than " : "", k->lo, k->hi, "");
+	if (k->flags & LO_OPEN)
+		snprintf(buf, len, "more than %g and at most %g", k->lo, k->hi);
+	else if (k->flags & ZERO_OK)
+		snprintf(buf, len, "0, or between %g and %g", k->lo, k->hi);
+	else
+		snprintf(buf, len, "between %g and %g", k->lo, k->hi);
 }
 
 static int
