@@ -1,2 +1,296 @@
-/* placeholder until the module lands */
-int main(void) { return 77; }
+/* The natural-shape envelope against the thesis's Table 1, the lift balance and scaling laws. */
+#include <check.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "balloonmc/atmosphere.h"
+#include "balloonmc/cause.h"
+#include "balloonmc/constants.h"
+#include "balloonmc/envelope.h"
+
+#define REL(a, b) (fabs((a) - (b)) / fabs(b))
+
+/* Table 1 of the thesis: 10 kg suspended, 20 um film at 940 kg/m3, 30 km, 10% free lift, helium. */
+static const struct bmc_envelope_spec table1 = {
+	.payload_mass_kg = 10.0,
+	.film_thickness_m = 20e-6,
+	.film_density_kgm3 = 940.0,
+	.target_altitude_m = 30000.0,
+	.free_lift = 0.10,
+	.gas_constant = BMC_R_HELIUM,
+};
+
+/* (rho_air - rho_gas) at z, helium at air temperature and pressure, from the standard's density. */
+static double
+lift_density(double z, double r_gas)
+{
+	struct bmc_atm a;
+
+	ck_assert_int_eq(bmc_atm_standard(z, &a), BMC_OK);
+	return a.density_kgm3 - a.pressure_pa / (r_gas * a.temperature_k);
+}
+
+/* Thesis, section II.E and Table 1: maximum volume 1356.3 m3, balloon mass 11.34 kg, lifting gas
+ * 3.74 kg, total 25.08 kg. The brief's acceptance is 2% on each. */
+START_TEST(test_table1)
+{
+	struct bmc_envelope e;
+	char *cause = NULL;
+
+	ck_assert_int_eq(bmc_envelope_design(&table1, &e, &cause), BMC_OK);
+	ck_assert_ptr_null(cause);
+	ck_assert_msg(REL(e.volume_m3, 1356.3) < 0.02, "V=%.2f", e.volume_m3);
+	ck_assert_msg(REL(e.envelope_mass_kg, 11.34) < 0.02, "m_env=%.3f", e.envelope_mass_kg);
+	ck_assert_msg(REL(e.gas_mass_kg, 3.74) < 0.02, "m_gas=%.3f", e.gas_mass_kg);
+	ck_assert_msg(REL(e.total_mass_kg, 25.08) < 0.02, "m_tot=%.3f", e.total_mass_kg);
+	/* film mass = film areal density * area; gross and total add up */
+	ck_assert(REL(e.envelope_mass_kg, 20e-6 * 940.0 * e.surface_area_m2) < 1e-12);
+	ck_assert(REL(e.gross_mass_kg, 10.0 + e.envelope_mass_kg) < 1e-12);
+	ck_assert(REL(e.total_mass_kg, e.gross_mass_kg + e.gas_mass_kg) < 1e-12);
+	/* lambda = (F2 / b)^(1/3) and Sigma = w g / (k b lambda), eqs. (1) and (A7) */
+	{
+		double drho = lift_density(30000.0, BMC_R_HELIUM);
+		double lam = cbrt(10.0 / drho);
+
+		ck_assert(REL(e.lambda_m, lam) < 1e-9);
+		ck_assert(REL(e.sigma, 20e-6 * 940.0 * cbrt(2.0 * M_PI) / (drho * lam)) < 1e-9);
+	}
+	/* a natural shape: base angle below 90 deg, wider than a sphere of its volume is tall */
+	ck_assert(e.theta0_deg > 0.0 && e.theta0_deg < 90.0);
+	ck_assert(e.height_m < 2.0 * e.max_radius_m);
+	ck_assert(e.gore_length_m > e.height_m);
+}
+END_TEST
+
+/* Vertical balance of the whole envelope with F1 = 0: b V = F2 + w S (PHYSICS-REFERENCE 2). */
+START_TEST(test_lift_balance)
+{
+	const double thick[] = { 0.0, 3.7e-6, 20e-6, 61e-6 };
+	const double alt[] = { 30000.0, 18234.5, 30000.0, 41234.5 };
+	struct bmc_envelope_spec s = table1;
+	struct bmc_envelope e;
+	double drho;
+
+	s.film_thickness_m = thick[_i];
+	s.target_altitude_m = alt[_i];
+	s.payload_mass_kg = 2.385 * (_i + 1);
+	ck_assert_int_eq(bmc_envelope_design(&s, &e, NULL), BMC_OK);
+	drho = lift_density(s.target_altitude_m, s.gas_constant);
+	ck_assert_msg(REL(drho * e.volume_m3, s.payload_mass_kg + e.envelope_mass_kg) < 1e-7,
+		      "b V = %.9g, F2 + w S = %.9g", drho * e.volume_m3,
+		      s.payload_mass_kg + e.envelope_mass_kg);
+}
+END_TEST
+
+/* Weightless film (Sigma = 0): the volume is exactly F2 / b, i.e. V / lambda^3 = 1. */
+START_TEST(test_weightless_limit)
+{
+	struct bmc_envelope_spec s = table1;
+	struct bmc_envelope e;
+
+	s.film_thickness_m = 0.0;
+	ck_assert_int_eq(bmc_envelope_design(&s, &e, NULL), BMC_OK);
+	ck_assert(e.sigma == 0.0 && e.envelope_mass_kg == 0.0);
+	ck_assert(fabs(e.volume_m3 / pow(e.lambda_m, 3) - 1.0) < 1e-8);
+	/* gas for 10% free lift on the payload alone */
+	ck_assert(REL(e.gas_mass_kg, 1.1 * 10.0 / (BMC_R_HELIUM / BMC_R_AIR - 1.0)) < 1e-12);
+}
+END_TEST
+
+/* Same Sigma, payload times 2.385 (film areal density times 2.385^(1/3)): the shape is similar,
+ * lengths scale by lambda, areas by lambda^2 and the volume by lambda^3 = 2.385. */
+START_TEST(test_similarity)
+{
+	struct bmc_envelope_spec s = table1;
+	struct bmc_envelope a, b;
+	const double q = 2.385, c = cbrt(2.385);
+
+	ck_assert_int_eq(bmc_envelope_design(&s, &a, NULL), BMC_OK);
+	s.payload_mass_kg *= q;
+	s.film_thickness_m *= c;
+	ck_assert_int_eq(bmc_envelope_design(&s, &b, NULL), BMC_OK);
+	ck_assert(REL(b.sigma, a.sigma) < 1e-9);
+	ck_assert(fabs(b.theta0_deg - a.theta0_deg) < 1e-7);
+	ck_assert(REL(b.volume_m3, q * a.volume_m3) < 1e-7);
+	ck_assert(REL(b.surface_area_m2, c * c * a.surface_area_m2) < 1e-7);
+	ck_assert(REL(b.max_radius_m, c * a.max_radius_m) < 1e-7);
+	ck_assert(REL(b.height_m, c * a.height_m) < 1e-7);
+	ck_assert(REL(b.gore_length_m, c * a.gore_length_m) < 1e-7);
+}
+END_TEST
+
+/* The profile: from the base (0, 0) to the apex (r = 0), z rising, r never above the maximum. */
+START_TEST(test_profile)
+{
+	struct bmc_envelope e;
+	double rmax = 0, vol = 0;
+	int i;
+
+	ck_assert_int_eq(bmc_envelope_design(&table1, &e, NULL), BMC_OK);
+	ck_assert_int_eq(e.profile_n, BMC_ENVELOPE_PROFILE_N);
+	ck_assert(e.profile_r_m[0] == 0.0 && e.profile_z_m[0] == 0.0);
+	ck_assert(e.profile_r_m[e.profile_n - 1] == 0.0);
+	ck_assert(fabs(e.profile_z_m[e.profile_n - 1] - e.height_m) < 1e-9);
+	for (i = 1; i < e.profile_n; i++) {
+		double dz = e.profile_z_m[i] - e.profile_z_m[i - 1];
+		double r0 = e.profile_r_m[i - 1], r1 = e.profile_r_m[i];
+
+		ck_assert(dz >= 0.0 && e.profile_r_m[i] >= 0.0);
+		rmax = fmax(rmax, e.profile_r_m[i]);
+		vol += M_PI * dz * (r0 * r0 + r0 * r1 + r1 * r1) / 3.0; /* frusta */
+	}
+	ck_assert(rmax <= e.max_radius_m * (1.0 + 1e-12));
+	ck_assert(rmax > 0.99 * e.max_radius_m);
+	/* the volume of revolution of the coarse profile agrees with the integrated volume */
+	ck_assert_msg(REL(vol, e.volume_m3) < 5e-3, "frusta %.2f vs %.2f", vol, e.volume_m3);
+}
+END_TEST
+
+START_TEST(test_gas_mass)
+{
+	/* net lift M (R_gas / R_air - 1) = (1 + f) m_gross: the thesis's gross 21.34 kg gives 3.76 kg */
+	double m = bmc_envelope_gas_mass(21.34, 0.10, BMC_R_HELIUM);
+
+	ck_assert(REL(m * (BMC_R_HELIUM / BMC_R_AIR - 1.0), 1.1 * 21.34) < 1e-12);
+	ck_assert(REL(m, 3.74) < 0.01);
+	ck_assert(bmc_envelope_gas_mass(21.34, 0.0, BMC_R_HYDROGEN) <
+		  bmc_envelope_gas_mass(21.34, 0.0, BMC_R_HELIUM) / 2.0);
+}
+END_TEST
+
+/* The partly inflated bubble: Farley's relations far below full inflation, the design at full
+ * inflation (scaled by the volume factor), continuous and increasing in between. */
+START_TEST(test_geometry)
+{
+	struct bmc_envelope e;
+	struct bmc_envelope_geometry g, h;
+	const double vf = 1.0237;
+	double v, prev_r = 0, prev_a = 0, prev_e = 0, q;
+
+	ck_assert_int_eq(bmc_envelope_design(&table1, &e, NULL), BMC_OK);
+	/* full inflation */
+	bmc_envelope_geometry(&e, 1.0, e.volume_m3, &g);
+	ck_assert(REL(g.max_radius_m, e.max_radius_m) < 1e-12);
+	ck_assert(REL(g.surface_area_m2, e.surface_area_m2) < 1e-12);
+	ck_assert(REL(g.effective_area_m2, e.surface_area_m2) < 1e-12);
+	ck_assert(REL(g.top_area_m2, M_PI * e.max_radius_m * e.max_radius_m) < 1e-12);
+	bmc_envelope_geometry(&e, vf, 2.0 * e.volume_m3, &g);
+	ck_assert(REL(g.volume_m3, vf * e.volume_m3) < 1e-12);
+	ck_assert(REL(g.max_radius_m, cbrt(vf) * e.max_radius_m) < 1e-12);
+	ck_assert(REL(g.surface_area_m2, pow(vf, 2.0 / 3.0) * e.surface_area_m2) < 1e-12);
+	/* continuity at full inflation */
+	bmc_envelope_geometry(&e, vf, vf * e.volume_m3 * (1.0 - 1e-9), &h);
+	ck_assert(REL(h.max_radius_m, g.max_radius_m) < 1e-8);
+	ck_assert(REL(h.surface_area_m2, g.surface_area_m2) < 1e-8);
+	ck_assert(REL(h.effective_area_m2, g.effective_area_m2) < 1e-8);
+	/* at launch (2.3% of the volume here) D = 1.383 v^(1/3), A_s = 4.94 v^(2/3) (Farley) unless
+	 * the design's shape is wider (then scaled to meet it at full inflation) */
+	v = 0.023 * e.volume_m3;
+	bmc_envelope_geometry(&e, 1.0, v, &g);
+	q = fmax(1.0, e.max_radius_m / (0.5 * 1.383 * cbrt(e.volume_m3)));
+	ck_assert(REL(g.max_radius_m, 0.5 * 1.383 * cbrt(v) * q) < 1e-12);
+	q = fmax(1.0, e.surface_area_m2 / (4.94 * pow(e.volume_m3, 2.0 / 3.0)));
+	ck_assert(REL(g.surface_area_m2, 4.94 * pow(v, 2.0 / 3.0) * q) < 1e-12);
+	ck_assert(g.effective_area_m2 > g.surface_area_m2 * 0.65);
+	/* monotonic */
+	for (v = 1.0; v <= 1.1 * e.volume_m3; v *= 1.0719) {
+		bmc_envelope_geometry(&e, 1.0, v, &g);
+		ck_assert(g.max_radius_m >= prev_r && g.surface_area_m2 >= prev_a &&
+			  g.effective_area_m2 >= prev_e);
+		prev_r = g.max_radius_m;
+		prev_a = g.surface_area_m2;
+		prev_e = g.effective_area_m2;
+	}
+	/* the prepared form gives the same numbers */
+	{
+		struct bmc_envelope_bubble b;
+
+		bmc_envelope_bubble_init(&e, vf, &b);
+		bmc_envelope_bubble_geometry(&b, 0.3141 * e.volume_m3, &h);
+		bmc_envelope_geometry(&e, vf, 0.3141 * e.volume_m3, &g);
+		ck_assert(h.max_radius_m == g.max_radius_m && h.surface_area_m2 == g.surface_area_m2 &&
+			  h.effective_area_m2 == g.effective_area_m2 && h.top_area_m2 == g.top_area_m2);
+	}
+	/* no gas, no bubble */
+	bmc_envelope_geometry(&e, 1.0, 0.0, &g);
+	ck_assert(g.max_radius_m == 0.0 && g.surface_area_m2 == 0.0 && g.volume_m3 == 0.0);
+}
+END_TEST
+
+/* Every refused input names the quantity and what is allowed. */
+START_TEST(test_errors)
+{
+	struct bmc_envelope_spec s;
+	struct bmc_envelope e;
+	char *cause;
+	int rc;
+
+	s = table1;
+	switch (_i) {
+	case 0: s.payload_mass_kg = -1.0; break;
+	case 1: s.payload_mass_kg = NAN; break;
+	case 2: s.film_thickness_m = -1e-6; break;
+	case 3: s.film_density_kgm3 = -940.0; break;
+	case 4: s.target_altitude_m = 90000.0; break;
+	case 5: s.target_altitude_m = -10.0; break;
+	case 6: s.free_lift = -1.0; break;
+	case 7: s.gas_constant = 200.0; break;
+	case 8: /* Sigma = 2.7e4: a film 1e4 times heavier than the payload, no natural shape closes */
+		s.film_thickness_m = 1e-2;
+		s.payload_mass_kg = 1e-6;
+		break;
+	}
+	cause = NULL;
+	rc = bmc_envelope_design(&s, &e, &cause);
+	ck_assert_int_eq(rc, _i == 8 ? BMC_EFAIL : BMC_EINPUT);
+	ck_assert_ptr_nonnull(cause);
+	ck_assert(e.volume_m3 == 0.0);
+	bmc_cause_free(&cause);
+}
+END_TEST
+
+/* Heavy films (Sigma 2.55 and 127.5, theta0 close to 90 deg) still close and balance. */
+START_TEST(test_heavy_film)
+{
+	struct bmc_envelope_spec s = table1;
+	struct bmc_envelope e;
+	double drho = lift_density(30000.0, BMC_R_HELIUM);
+
+	s.film_thickness_m = _i == 0 ? 200e-6 : 1e-2;
+	ck_assert_int_eq(bmc_envelope_design(&s, &e, NULL), BMC_OK);
+	ck_assert(e.sigma > 2.0 && e.theta0_deg > 85.0 && e.theta0_deg < 90.0);
+	ck_assert(REL(drho * e.volume_m3, 10.0 + e.envelope_mass_kg) < 1e-7);
+}
+END_TEST
+
+static Suite *
+envelope_suite(void)
+{
+	Suite *s = suite_create("envelope");
+	TCase *tc = tcase_create("core");
+
+	tcase_set_timeout(tc, 30);
+	tcase_add_test(tc, test_table1);
+	tcase_add_loop_test(tc, test_lift_balance, 0, 4);
+	tcase_add_test(tc, test_weightless_limit);
+	tcase_add_test(tc, test_similarity);
+	tcase_add_test(tc, test_profile);
+	tcase_add_test(tc, test_gas_mass);
+	tcase_add_test(tc, test_geometry);
+	tcase_add_loop_test(tc, test_errors, 0, 9);
+	tcase_add_loop_test(tc, test_heavy_film, 0, 2);
+	suite_add_tcase(s, tc);
+	return s;
+}
+
+int
+main(void)
+{
+	SRunner *sr = srunner_create(envelope_suite());
+	int failed;
+
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}

@@ -45,8 +45,26 @@ struct bmc_envelope_geometry {
 	double effective_area_m2; /* convective area of the bubble and the folded film */
 };
 
-/* Geometry at gas volume v_m3, for an envelope whose maximum volume is env->volume_m3 * volume_factor. */
+/* Geometry at gas volume v_m3, for an envelope whose maximum volume is env->volume_m3 * volume_factor.
+ * Below full inflation Farley's bubble relations (D = 1.383 v^(1/3), A_s = 4.94 v^(2/3), bubble gore
+ * 1.37 D, A_eff = 0.65 A_s + 0.35 A_s1 with A_s1 = A_full (1 - cos(pi L_b / L_gore)) / 2 the
+ * deployed film); each relation is scaled up where it falls short of the design at full inflation
+ * and capped by it otherwise, so every quantity is continuous and equals the design's (max radius
+ * times volume_factor^(1/3), areas times volume_factor^(2/3)) at v = V_max. */
 void bmc_envelope_geometry(const struct bmc_envelope *env, double volume_factor, double v_m3,
 			   struct bmc_envelope_geometry *g);
+
+/* The same, prepared once per envelope and volume factor (plain data, no allocation) so that each
+ * evaluation costs one cbrt and one cos: for the flight's inner loop. */
+struct bmc_envelope_bubble {
+	double vmax_m3;
+	double r_full_m, s_full_m2;
+	double r_ratio, s_ratio, l_ratio; /* min(1, design / bubble relation at full inflation) */
+};
+
+void bmc_envelope_bubble_init(const struct bmc_envelope *env, double volume_factor,
+			      struct bmc_envelope_bubble *b);
+void bmc_envelope_bubble_geometry(const struct bmc_envelope_bubble *b, double v_m3,
+				  struct bmc_envelope_geometry *g);
 
 #endif

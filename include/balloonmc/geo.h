@@ -12,12 +12,15 @@ void bmc_geo_rates(double lat_deg, double alt_m, double v_east, double v_north, 
 		   double *dlon_dt);
 /* Longitude wrapped to [-180, 180). */
 double bmc_geo_wrap_lon(double lon_deg);
-/* East and north offsets (m) of (lat, lon) from (lat0, lon0) in the local tangent plane at lat0. */
+/* East and north offsets (m) of (lat, lon) from (lat0, lon0) in the local plane at lat0:
+ * east = N(lat0) cos(lat0) dlon, north = M(lat0) dlat (dlon wrapped; exactly invertible). */
 void bmc_geo_enu(double lat0, double lon0, double lat, double lon, double *east_m, double *north_m);
-/* Inverse of bmc_geo_enu. */
+/* Inverse of bmc_geo_enu (longitude wrapped to [-180, 180)). */
 void bmc_geo_from_enu(double lat0, double lon0, double east_m, double north_m, double *lat,
 		      double *lon);
-/* Geodesic distance (m) and initial bearing (degrees from north) on the ellipsoid (Vincenty). */
+/* Geodesic distance (m) and initial bearing (degrees clockwise from north, [0, 360)) on the
+ * ellipsoid (Vincenty 1975); nearly antipodal points, where the iteration fails, fall back to a
+ * great circle on the mean-radius sphere (error below 0.1%). */
 void bmc_geo_inverse(double lat1, double lon1, double lat2, double lon2, double *dist_m,
 		     double *bearing_deg);
 

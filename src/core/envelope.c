@@ -16,8 +16,10 @@
 /* State along the gore, all scaled by lambda: r, z, theta, tau = r T_theta / (b lambda^3), S, V. */
 enum { Y_R, Y_Z, Y_TH, Y_TAU, Y_S, Y_V, NY };
 
-#define S_MAX 30.0        /* longest scaled gore tried */
-#define S_CHUNK 0.02      /* scan step for the apex crossing */
+/* The scaled gore grows about like 5 Sigma for heavy films: the longest gore tried and the scan
+ * step for the apex crossing grow with k Sigma. */
+#define S_MAX(ks) (40.0 + 40.0 * (ks))
+#define S_CHUNK(ks) (0.02 * fmax(1.0, (ks)))
 #define ODE_EPS 1e-11
 
 struct shape {
@@ -113,17 +115,17 @@ shape_locate(struct shape *sh, double sa, const double ya[NY], double sb, double
 static int
 shape_shoot(struct shape *sh, double theta0, double *ls, double y[NY])
 {
-	double ya[NY], s = 0.0, sa;
+	double ya[NY], s = 0.0, sa, smax = S_MAX(sh->ks), ds = S_CHUNK(sh->ks);
 	struct crossing c = { Y_R, 0.0 };
 	int rc;
 
 	shape_start(theta0, y);
-	while (s < S_MAX) {
+	while (s < smax) {
 		memcpy(ya, y, sizeof ya);
 		sa = s;
-		if ((rc = shape_advance(sh, s, s + S_CHUNK, y)) != GSL_SUCCESS)
+		if ((rc = shape_advance(sh, s, s + ds, y)) != GSL_SUCCESS)
 			return rc;
-		s += S_CHUNK;
+		s += ds;
 		if (y[Y_R] <= 0.0)
 			return shape_locate(sh, sa, ya, s, y[Y_R], c, ls, y);
 		/* a curve that turns down past the horizontal without closing never will */
@@ -159,27 +161,28 @@ shape_solve(struct shape *sh, double *theta0, char **cause)
 	struct shoot_params p = { sh, 0 };
 	gsl_function fn = { apex_residual, &p };
 	gsl_root_fsolver *rs;
-	double lo = 0, hi = 0, flo = GSL_NAN, f, t, prev_t = 0, prev_f = GSL_NAN;
+	double lo = 0, hi = 0, f, t, prev_t = 0, prev_f = GSL_NAN;
 	int i, found = 0, it, rc = GSL_CONTINUE;
 
-	/* bracket: scan theta0 over (0, pi/2) */
-	for (i = 1; i < 90 && !found; i++) {
-		t = i * (BMC_PI / 180.0);
+	/* bracket: scan theta0 over (0, 88 deg] in 2 deg steps, then towards 90 deg geometrically in
+	 * cos theta0 (heavy films, Sigma above about 1, close the envelope only very near 90 deg) */
+	for (i = 1; i <= 44 + 36 && !found; i++) {
+		t = i <= 44 ? i * (BMC_PI / 90.0) : acos(cos(88.0 * BMC_PI / 180.0) * pow(0.6, i - 44));
 		p.failed = 0;
 		f = apex_residual(t, &p);
 		if (!isnan(f) && !isnan(prev_f) && (f > 0) != (prev_f > 0)) {
 			lo = prev_t;
-			flo = prev_f;
 			hi = t;
 			found = 1;
 		}
 		prev_t = t;
 		prev_f = f;
 	}
-	(void)flo;
 	if (!found) {
-		bmc_cause_set(cause, "the natural-shape shooting found no initial film angle that closes "
-				     "the envelope at the apex (k Sigma = %.4g).", sh->ks);
+		bmc_cause_set(cause, "the natural-shape design found no film angle at the base that "
+				     "closes the envelope at the apex (Sigma = %.4g): the film is too heavy "
+				     "for the payload; use a thinner film or a heavier payload.",
+			      sh->ks * cbrt(2.0 * BMC_PI));
 		return BMC_EFAIL;
 	}
 	if ((rs = gsl_root_fsolver_alloc(gsl_root_fsolver_brent)) == NULL)
@@ -196,7 +199,7 @@ shape_solve(struct shape *sh, double *theta0, char **cause)
 	gsl_root_fsolver_free(rs);
 	if (rc != GSL_SUCCESS) {
 		bmc_cause_set(cause, "the natural-shape shooting on the initial film angle did not "
-				     "converge (k Sigma = %.4g).", sh->ks);
+				     "converge (Sigma = %.4g).", sh->ks * cbrt(2.0 * BMC_PI));
 		return BMC_EFAIL;
 	}
 	return BMC_OK;
@@ -339,40 +342,59 @@ bmc_envelope_design(const struct bmc_envelope_spec *spec, struct bmc_envelope *e
 #define BUBBLE_L (1.37 * 1.383)
 
 void
-bmc_envelope_geometry(const struct bmc_envelope *env, double volume_factor, double v_m3,
-		      struct bmc_envelope_geometry *g)
+bmc_envelope_bubble_init(const struct bmc_envelope *env, double volume_factor,
+			 struct bmc_envelope_bubble *b)
 {
 	double c1 = cbrt(volume_factor), cd = cbrt(env->volume_m3);
-	double vmax = env->volume_m3 * volume_factor;
-	double r_full = env->max_radius_m * c1, s_full = env->surface_area_m2 * c1 * c1;
-	double x, rr, rs, rl, r, as, frac;
 
-	if (!(v_m3 > 0.0)) {
+	b->vmax_m3 = env->volume_m3 * volume_factor;
+	b->r_full_m = env->max_radius_m * c1;
+	b->s_full_m2 = env->surface_area_m2 * c1 * c1;
+	/* the design over the bubble relation at full inflation: the same for any volume factor */
+	b->r_ratio = fmin(env->max_radius_m / (0.5 * BUBBLE_D * cd), 1.0);
+	b->s_ratio = fmin(env->surface_area_m2 / (BUBBLE_S * cd * cd), 1.0);
+	b->l_ratio = fmin(env->gore_length_m / (BUBBLE_L * cd), 1.0);
+}
+
+/* Each quantity is full value * min(1, x^p / ratio) with x = (v / V_max)^(1/3): the bubble
+ * relation, scaled up (ratio = 1) when it falls short of the design at full inflation, capped
+ * by the design otherwise (ratio < 1). */
+void
+bmc_envelope_bubble_geometry(const struct bmc_envelope_bubble *b, double v_m3,
+			     struct bmc_envelope_geometry *g)
+{
+	double x, r, as, frac;
+
+	if (!(v_m3 > 0.0) || !(b->vmax_m3 > 0.0)) {
 		memset(g, 0, sizeof *g);
 		return;
 	}
-	if (v_m3 >= vmax) {
-		g->volume_m3 = vmax;
-		g->max_radius_m = r_full;
-		g->top_area_m2 = BMC_PI * r_full * r_full;
-		g->surface_area_m2 = s_full;
-		g->effective_area_m2 = s_full;
+	if (v_m3 >= b->vmax_m3) {
+		g->volume_m3 = b->vmax_m3;
+		g->max_radius_m = b->r_full_m;
+		g->top_area_m2 = BMC_PI * b->r_full_m * b->r_full_m;
+		g->surface_area_m2 = b->s_full_m2;
+		g->effective_area_m2 = b->s_full_m2;
 		return;
 	}
-	x = cbrt(v_m3 / vmax);
-	/* each quantity = full value * min(1, x^p / min(ratio, 1)^...), where ratio = full value over
-	 * the bubble relation at full inflation: the bubble relation, scaled up when it falls short of
-	 * the design at full inflation and capped by it otherwise, so it is continuous at vmax */
-	rr = fmin(env->max_radius_m / (0.5 * BUBBLE_D * cd), 1.0);
-	rs = fmin(env->surface_area_m2 / (BUBBLE_S * cd * cd), 1.0);
-	rl = fmin(env->gore_length_m / (BUBBLE_L * cd), 1.0);
-	r = r_full * fmin(1.0, x / rr);
-	as = s_full * fmin(1.0, x * x / rs);
+	x = cbrt(v_m3 / b->vmax_m3);
+	r = b->r_full_m * fmin(1.0, x / b->r_ratio);
+	as = b->s_full_m2 * fmin(1.0, x * x / b->s_ratio);
 	/* fraction of the film deployed: (1 - cos(pi L_b / L_gore)) / 2, 1 at full inflation */
-	frac = 0.5 * (1.0 - cos(BMC_PI * fmin(1.0, x / rl)));
+	frac = 0.5 * (1.0 - cos(BMC_PI * fmin(1.0, x / b->l_ratio)));
 	g->volume_m3 = v_m3;
 	g->max_radius_m = r;
 	g->top_area_m2 = BMC_PI * r * r;
 	g->surface_area_m2 = as;
-	g->effective_area_m2 = 0.65 * as + 0.35 * s_full * frac;
+	g->effective_area_m2 = 0.65 * as + 0.35 * b->s_full_m2 * frac;
+}
+
+void
+bmc_envelope_geometry(const struct bmc_envelope *env, double volume_factor, double v_m3,
+		      struct bmc_envelope_geometry *g)
+{
+	struct bmc_envelope_bubble b;
+
+	bmc_envelope_bubble_init(env, volume_factor, &b);
+	bmc_envelope_bubble_geometry(&b, v_m3, g);
 }

@@ -517,7 +517,7 @@ set_files(struct parse *p, const struct key *k, const char *v, int append)
 			       "separated by commas.", k->section, k->name);
 	for (i = 0; i < n && i < BMC_MISSION_MAX_FILES; i++) {
 		resolve_path(p, items[i], path, sizeof path);
-		rc = glob(path, GLOB_NOSORT ? 0 : 0, NULL, &g);
+		rc = glob(path, 0, NULL, &g);
 		if (rc != 0) {
 			globfree(&g);
 			return fail(p, "%s.%s: '%s' matches no file (looked for %s).", k->section,
