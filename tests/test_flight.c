@@ -1,2 +1,404 @@
-/* placeholder until the module lands */
-int main(void) { return 77; }
+/* One flight against the thesis's Table 1 and Fig. 7, analytic limits (calm air, uniform wind,
+ * parachute terminal velocity, the kinematic profile) and the integrator's own convergence. */
+#include "config.h"
+
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "balloonmc/atmosphere.h"
+#include "balloonmc/cause.h"
+#include "balloonmc/constants.h"
+#include "balloonmc/envelope.h"
+#include "balloonmc/flight.h"
+#include "balloonmc/geo.h"
+#include "balloonmc/mission.h"
+#include "balloonmc/weather.h"
+
+#ifndef BMC_SRCDATADIR
+#define BMC_SRCDATADIR "share/balloonmc"
+#endif
+
+struct fx {
+	struct bmc_mission m;
+	struct bmc_envelope env;
+	bmc_weather *w;
+	bmc_flight_ws *ws;
+	bmc_track *tr;
+	struct bmc_flight_setup s;
+	struct bmc_member mem;
+	struct bmc_flight_result r;
+};
+
+/* Loads a shipped mission with overrides, designs the envelope, opens the weather. */
+static void
+fx_init(struct fx *f, const char *name, const char *const *sets, int nsets)
+{
+	char path[1024];
+	char *cause = NULL;
+	struct bmc_envelope_spec sp;
+
+	snprintf(path, sizeof path, "%s/missions/%s.ini", BMC_SRCDATADIR, name);
+	ck_assert_msg(bmc_mission_load(path, sets, nsets, &f->m, &cause) == BMC_OK, "%s", cause);
+	sp.payload_mass_kg = f->m.balloon.payload_mass_kg;
+	sp.film_thickness_m = f->m.balloon.film_thickness_m;
+	sp.film_density_kgm3 = f->m.balloon.film_density_kgm3;
+	sp.target_altitude_m = f->m.balloon.target_altitude_m;
+	sp.free_lift = f->m.balloon.free_lift;
+	sp.gas_constant = BMC_R_HELIUM;
+	ck_assert_msg(bmc_envelope_design(&sp, &f->env, &cause) == BMC_OK, "%s", cause);
+	ck_assert_msg(bmc_weather_from_mission(&f->m, &f->w, &cause) == BMC_OK, "%s", cause);
+	f->ws = bmc_flight_ws_alloc();
+	f->tr = bmc_track_alloc();
+	f->s.mission = &f->m;
+	f->s.envelope = &f->env;
+	f->s.weather = f->w;
+	f->s.rtol_scale = 1.0;
+	f->s.cancel = NULL;
+	f->s.full_dynamics = 0;
+	bmc_member_nominal(&f->m, &f->mem);
+}
+
+static int
+fx_fly(struct fx *f, int track)
+{
+	char *cause = NULL;
+	int rc = bmc_flight_run(&f->s, &f->mem, NULL, f->ws, &f->r, track ? f->tr : NULL, &cause);
+
+	if (rc != BMC_OK && cause != NULL)
+		fprintf(stderr, "flight: %s\n", cause);
+	bmc_cause_free(&cause);
+	return rc;
+}
+
+static void
+fx_free(struct fx *f)
+{
+	bmc_weather_free(f->w);
+	bmc_flight_ws_free(f->ws);
+	bmc_track_free(f->tr);
+}
+
+static double
+dist_m(double lat1, double lon1, double lat2, double lon2)
+{
+	double d, b;
+
+	bmc_geo_inverse(lat1, lon1, lat2, lon2, &d, &b);
+	return d;
+}
+
+START_TEST(test_table1)
+{
+	static struct fx f;
+
+	fx_init(&f, "table1", NULL, 0);
+	ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+	ck_assert_int_eq(f.r.end, BMC_END_LANDED);
+	/* Table 1: target 30 km; within 0.5 km. */
+	ck_assert_double_eq_tol(f.r.max_altitude_m, 30000.0, 500.0);
+	/* Fig. 7: float about 8800 s after launch; within 10%. */
+	ck_assert_double_eq_tol(f.r.float_time_s, 8800.0, 880.0);
+	ck_assert_double_eq_tol(f.r.termination_time_s, 5 * 3600.0, 1e-6);
+	/* Calm air: the payload comes down where it went up. */
+	ck_assert(dist_m(f.m.launch.latitude, f.m.launch.longitude, f.r.landing_lat, f.r.landing_lon) < 100.0);
+	ck_assert_double_eq_tol(f.r.ground_m, f.m.launch.elevation_m, 1e-6);
+	fx_free(&f);
+}
+END_TEST
+
+START_TEST(test_uniform_wind)
+{
+	static struct fx f;
+	static const char *sets[] = { "weather.source=uniform", "weather.wind_east_ms=10",
+				      "weather.wind_north_ms=0" };
+	double e, n;
+
+	fx_init(&f, "table1", sets, 3);
+	ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+	bmc_geo_enu(f.m.launch.latitude, f.m.launch.longitude, f.r.termination_lat, f.r.termination_lon, &e, &n);
+	ck_assert_double_eq_tol(e, 10.0 * f.r.termination_time_s, 0.01 * 10.0 * f.r.termination_time_s);
+	ck_assert(fabs(n) < 0.001 * e + 50.0);
+	/* The full 3-D dynamics (eq. (8) with the virtual mass) agree: no shear, no lag. */
+	f.s.full_dynamics = 1;
+	{
+		double lat = f.r.landing_lat, lon = f.r.landing_lon;
+
+		ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+		ck_assert(dist_m(lat, lon, f.r.landing_lat, f.r.landing_lon) < 100.0);
+	}
+	fx_free(&f);
+}
+END_TEST
+
+START_TEST(test_tolerance_halving)
+{
+	static struct fx f;
+	double lat, lon, d;
+
+	fx_init(&f, "default", NULL, 0);
+	ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+	lat = f.r.landing_lat;
+	lon = f.r.landing_lon;
+	f.s.rtol_scale = 0.5;
+	ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+	d = dist_m(lat, lon, f.r.landing_lat, f.r.landing_lon);
+	ck_assert_msg(d < 50.0, "halving the tolerance moved the landing by %.1f m", d);
+	fx_free(&f);
+}
+END_TEST
+
+/* Gas and film temperatures stay physical over the whole flight. */
+static void
+check_temperatures(struct fx *f)
+{
+	int i, n = bmc_track_len(f->tr);
+
+	ck_assert(n > 100);
+	for (i = 0; i < n; i++) {
+		const struct bmc_track_point *p = bmc_track_at(f->tr, i);
+
+		ck_assert_msg(p->gas_temp_k >= 150 && p->gas_temp_k <= 350, "gas %g K at %g s", p->gas_temp_k, p->t_s);
+		ck_assert_msg(p->film_temp_k >= 150 && p->film_temp_k <= 350, "film %g K at %g s", p->film_temp_k, p->t_s);
+		ck_assert(isfinite(p->lat) && isfinite(p->lon) && isfinite(p->alt_m) && isfinite(p->vz_ms));
+	}
+}
+
+START_TEST(test_temperatures_day_night)
+{
+	static struct fx f;
+	static const char *night[] = { "launch.time=2015-06-30T21:00+09:00" };
+
+	fx_init(&f, "table1", NULL, 0);
+	ck_assert_int_eq(fx_fly(&f, 1), BMC_OK);
+	check_temperatures(&f);
+	fx_free(&f);
+	fx_init(&f, "table1", night, 1);
+	ck_assert_int_eq(fx_fly(&f, 1), BMC_OK);
+	check_temperatures(&f);
+	fx_free(&f);
+}
+END_TEST
+
+START_TEST(test_venting_mass)
+{
+	static struct fx f;
+	int i, n, full = 0;
+	double m0, vmax;
+
+	fx_init(&f, "table1", NULL, 0);
+	ck_assert_int_eq(fx_fly(&f, 1), BMC_OK);
+	n = bmc_track_len(f.tr);
+	m0 = bmc_track_at(f.tr, 0)->gas_mass_kg;
+	ck_assert_double_eq_tol(m0, bmc_envelope_gas_mass(f.env.gross_mass_kg, f.m.balloon.free_lift, BMC_R_HELIUM),
+				1e-12);
+	vmax = f.env.volume_m3;
+	for (i = 0; i < n; i++) {
+		const struct bmc_track_point *p = bmc_track_at(f.tr, i);
+
+		if (p->phase == BMC_PHASE_DESCENT || p->phase == BMC_PHASE_LANDED)
+			break;
+		ck_assert(p->volume_m3 <= vmax * (1 + 1e-9));
+		if (p->volume_m3 < vmax * (1 - 1e-6) && !full)
+			ck_assert_double_eq_tol(p->gas_mass_kg, m0, 1e-12); /* conserved while not full */
+		else
+			full = 1;
+	}
+	ck_assert(full);
+	ck_assert(f.r.gas_vented_kg > 0.01);
+	/* What is left plus what was vented is what was filled. */
+	for (i = n - 1; i >= 0; i--) {
+		const struct bmc_track_point *p = bmc_track_at(f.tr, i);
+
+		if (p->phase == BMC_PHASE_FLOAT) {
+			ck_assert(p->gas_mass_kg + f.r.gas_vented_kg >= m0 - 1e-9);
+			break;
+		}
+	}
+	fx_free(&f);
+}
+END_TEST
+
+START_TEST(test_parachute_terminal_velocity)
+{
+	static struct fx f;
+	static const char *sets[] = { "descent.parachute_drag_area_m2=1.7", "descent.sea_level_descent_rate_ms=0" };
+	int i, n, checked = 0;
+
+	fx_init(&f, "table1", sets, 2);
+	ck_assert_int_eq(fx_fly(&f, 1), BMC_OK);
+	n = bmc_track_len(f.tr);
+	for (i = 0; i < n; i++) {
+		const struct bmc_track_point *p = bmc_track_at(f.tr, i);
+		struct bmc_atm a;
+		double vt;
+
+		if (p->phase != BMC_PHASE_DESCENT)
+			continue;
+		bmc_atm_standard(p->alt_m, &a);
+		vt = sqrt(2 * f.m.balloon.payload_mass_kg * a.gravity_ms2 / (a.density_kgm3 * 1.7));
+		ck_assert_double_eq_tol(-p->vz_ms, vt, 0.005 * vt);
+		checked++;
+	}
+	ck_assert(checked > 20);
+	/* The full dynamics reach the same terminal velocity after the cut-down transient. */
+	f.s.full_dynamics = 1;
+	ck_assert_int_eq(fx_fly(&f, 1), BMC_OK);
+	for (i = 0; i < bmc_track_len(f.tr); i++) {
+		const struct bmc_track_point *p = bmc_track_at(f.tr, i);
+		struct bmc_atm a;
+
+		if (p->phase == BMC_PHASE_DESCENT && p->alt_m < 5000.0 && p->alt_m > 500.0) {
+			bmc_atm_standard(p->alt_m, &a);
+			ck_assert_double_eq_tol(-p->vz_ms, sqrt(2 * 10.0 * a.gravity_ms2 / (a.density_kgm3 * 1.7)), 0.05);
+		}
+	}
+	fx_free(&f);
+}
+END_TEST
+
+START_TEST(test_kinematic)
+{
+	static struct fx f;
+	static const char *sets[] = { "balloon.model=kinematic", "balloon.ascent_rate_ms=5",
+				      "balloon.float_altitude_m=25000", "weather.source=uniform",
+				      "weather.wind_east_ms=7.5", "weather.wind_north_ms=-2.5" };
+	double e, n;
+
+	fx_init(&f, "table1", sets, 6);
+	ck_assert_int_eq(fx_fly(&f, 1), BMC_OK);
+	ck_assert_double_eq_tol(f.r.max_altitude_m, 25000.0, 1e-3);
+	ck_assert_double_eq_tol(f.r.float_time_s, 0.99 * 25000.0 / 5.0, 1.0);
+	bmc_geo_enu(f.m.launch.latitude, f.m.launch.longitude, f.r.termination_lat, f.r.termination_lon, &e, &n);
+	ck_assert_double_eq_tol(e, 7.5 * 18000.0, 0.01 * 7.5 * 18000.0);
+	ck_assert_double_eq_tol(n, -2.5 * 18000.0, 0.01 * 2.5 * 18000.0);
+	/* The error path: no ascent rate. */
+	{
+		char *cause = NULL;
+
+		f.m.balloon.ascent_rate_ms = 0;
+		ck_assert_int_eq(bmc_flight_run(&f.s, &f.mem, NULL, f.ws, &f.r, NULL, &cause), BMC_EINPUT);
+		ck_assert_ptr_nonnull(cause);
+		bmc_cause_free(&cause);
+	}
+	fx_free(&f);
+}
+END_TEST
+
+START_TEST(test_no_lift)
+{
+	static struct fx f;
+	char *cause = NULL;
+
+	fx_init(&f, "table1", NULL, 0);
+	f.mem.free_lift = -0.2;
+	ck_assert_int_eq(bmc_flight_run(&f.s, &f.mem, NULL, f.ws, &f.r, NULL, &cause), BMC_EFAIL);
+	ck_assert_int_eq(f.r.end, BMC_END_NO_LIFT);
+	ck_assert_ptr_nonnull(cause);
+	bmc_cause_free(&cause);
+	/* Cancelled before the first step. */
+	{
+		volatile int cancel = 1;
+
+		f.mem.free_lift = 0.1;
+		f.s.cancel = &cancel;
+		ck_assert_int_eq(bmc_flight_run(&f.s, &f.mem, NULL, f.ws, &f.r, NULL, &cause), BMC_ECANCEL);
+		ck_assert_int_eq(f.r.end, BMC_END_CANCELLED);
+		bmc_cause_free(&cause);
+		f.s.cancel = NULL;
+	}
+	/* A flight that never comes down within the limit. */
+	f.m.flight.max_duration_s = 3600.0;
+	ck_assert_int_eq(bmc_flight_run(&f.s, &f.mem, NULL, f.ws, &f.r, NULL, &cause), BMC_EFAIL);
+	ck_assert_int_eq(f.r.end, BMC_END_TIMEOUT);
+	bmc_cause_free(&cause);
+	fx_free(&f);
+}
+END_TEST
+
+START_TEST(test_ballast_valve)
+{
+	static struct fx f;
+	double zmax0, vent0;
+
+	fx_init(&f, "table1", NULL, 0);
+	ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+	zmax0 = f.r.max_altitude_m;
+	vent0 = f.r.gas_vented_kg;
+	/* A 2 kg drop at float: lighter, so it floats higher (zero-pressure: rho_air V_max = m). */
+	f.m.control.nevents = 1;
+	f.m.control.events[0].kind = BMC_EVENT_BALLAST;
+	f.m.control.events[0].by_altitude = 0;
+	f.m.control.events[0].time_s = 10000.0;
+	f.m.control.events[0].mass_kg = 2.0;
+	ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+	ck_assert_double_eq_tol(f.r.ballast_dropped_kg, 2.0, 1e-12);
+	ck_assert(f.r.max_altitude_m > zmax0 + 500.0);
+	ck_assert(f.r.gas_vented_kg > vent0);
+	/* ballast_factor scales it. */
+	f.mem.ballast_factor = 0.5;
+	ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+	ck_assert_double_eq_tol(f.r.ballast_dropped_kg, 1.0, 1e-12);
+	/* A valve at 20 km: 1 g/s for 300 s. It lets out gas that venting would have let out at float:
+	 * the float altitude stays (V_max fixes it), 0.3 kg less is vented, the ascent is slower. */
+	f.mem.ballast_factor = 1.0;
+	f.m.control.events[0].kind = BMC_EVENT_VALVE;
+	f.m.control.events[0].by_altitude = 1;
+	f.m.control.events[0].altitude_m = 20000.0;
+	f.m.control.events[0].rate_kgs = 0.001;
+	f.m.control.events[0].duration_s = 300.0;
+	ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+	ck_assert_double_eq_tol(f.r.gas_valved_kg, 0.3, 1e-12);
+	ck_assert_double_eq_tol(f.r.max_altitude_m, zmax0, 100.0);
+	ck_assert_double_eq_tol(f.r.gas_vented_kg, vent0 - 0.3, 0.02);
+	fx_free(&f);
+}
+END_TEST
+
+START_TEST(test_termination_kinds)
+{
+	static struct fx f;
+	static const char *alt[] = { "flight.termination=25000m" };
+
+	fx_init(&f, "table1", NULL, 0);
+	f.m.flight.termination = BMC_TERM_ALTITUDE;
+	f.m.flight.termination_altitude_m = 25000.0;
+	ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+	ck_assert_double_eq_tol(f.r.termination_alt_m, 25000.0, 1.0);
+	ck_assert(f.r.termination_time_s < 8000.0);
+	f.m.flight.termination = BMC_TERM_TIME;
+	f.m.flight.termination_time = f.m.launch.time + 4000.0;
+	ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+	ck_assert_double_eq_tol(f.r.termination_time_s, 4000.0, 1e-6);
+	(void)alt;
+	fx_free(&f);
+}
+END_TEST
+
+int
+main(void)
+{
+	Suite *s = suite_create("flight");
+	TCase *tc = tcase_create("core");
+	SRunner *sr;
+	int nf;
+
+	tcase_set_timeout(tc, 60);
+	tcase_add_test(tc, test_table1);
+	tcase_add_test(tc, test_uniform_wind);
+	tcase_add_test(tc, test_tolerance_halving);
+	tcase_add_test(tc, test_temperatures_day_night);
+	tcase_add_test(tc, test_venting_mass);
+	tcase_add_test(tc, test_parachute_terminal_velocity);
+	tcase_add_test(tc, test_kinematic);
+	tcase_add_test(tc, test_no_lift);
+	tcase_add_test(tc, test_ballast_valve);
+	tcase_add_test(tc, test_termination_kinds);
+	suite_add_tcase(s, tc);
+	sr = srunner_create(s);
+	srunner_run_all(sr, CK_NORMAL);
+	nf = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}

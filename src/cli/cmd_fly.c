@@ -1,14 +1,205 @@
+/* balloonmc fly: one deterministic flight, as a summary, JSON or a CSV track. */
 #include "config.h"
 
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
+#include "balloonmc/atomic_file.h"
+#include "balloonmc/cause.h"
+#include "balloonmc/constants.h"
+#include "balloonmc/envelope.h"
+#include "balloonmc/flight.h"
+#include "balloonmc/geo.h"
+#include "balloonmc/json_writer.h"
+#include "balloonmc/mission.h"
+#include "balloonmc/timeutil.h"
+#include "balloonmc/weather.h"
 #include "cli.h"
+
+static void
+fly_usage(FILE *f)
+{
+	fprintf(f, "usage: balloonmc fly [-m MISSION] [--set section.key=value]... [--json] [--csv FILE]\n");
+}
+
+/* Writes the track as CSV through an atomic file. */
+static int
+write_csv(const char *path, const bmc_track *tr, char **cause)
+{
+	bmc_afile *af;
+	FILE *f;
+	int i, rc;
+
+	if ((rc = bmc_afile_open(path, &af, cause)) != BMC_OK)
+		return rc;
+	f = bmc_afile_stream(af);
+	fprintf(f, "t_s,lat,lon,alt_m,vz_ms,gas_temp_k,film_temp_k,air_temp_k,volume_m3,gas_mass_kg,phase\n");
+	for (i = 0; i < bmc_track_len(tr); i++) {
+		const struct bmc_track_point *p = bmc_track_at(tr, i);
+
+		fprintf(f, "%.1f,%.7f,%.7f,%.2f,%.4f,%.3f,%.3f,%.3f,%.3f,%.5f,%s\n", p->t_s, p->lat, p->lon,
+			p->alt_m, p->vz_ms, p->gas_temp_k, p->film_temp_k, p->air_temp_k, p->volume_m3,
+			p->gas_mass_kg, bmc_phase_name(p->phase));
+	}
+	return bmc_afile_commit(af, cause);
+}
 
 int
 bmc_cmd_fly(int argc, char **argv)
 {
-	(void)argc;
-	(void)argv;
-	bmc_cli_error("fly", "this command is not built yet.");
-	return 2;
+	struct bmc_cli_common com;
+	struct bmc_mission *m;
+	struct bmc_envelope env;
+	struct bmc_envelope_spec spec;
+	struct bmc_flight_setup setup;
+	struct bmc_member mem;
+	struct bmc_flight_result res;
+	bmc_weather *w = NULL;
+	bmc_flight_ws *ws = NULL;
+	bmc_track *tr = NULL;
+	const char *csv = NULL;
+	char *cause = NULL, tbuf[64];
+	double dist = 0, bearing = 0, lon_land;
+	int i, rc, status = 0;
+
+	memset(&com, 0, sizeof com);
+	for (i = 1; i < argc; i++) {
+		rc = bmc_cli_common_option(&com, argc, argv, &i);
+		if (rc < 0)
+			return 2;
+		if (rc > 0)
+			continue;
+		if (strcmp(argv[i], "--csv") == 0) {
+			if ((csv = bmc_cli_value("fly", argc, argv, &i)) == NULL)
+				return 2;
+		} else if (strncmp(argv[i], "--csv=", 6) == 0) {
+			csv = argv[i] + 6;
+		} else if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+			fly_usage(stdout);
+			return 0;
+		} else {
+			bmc_cli_error("fly", "unknown option '%s'; fly takes -m FILE, --set KEY=VALUE, --json "
+				      "and --csv FILE.", argv[i]);
+			fly_usage(stderr);
+			return 2;
+		}
+	}
+	if ((m = malloc(sizeof *m)) == NULL) {
+		bmc_cli_error("fly", "out of memory.");
+		return 1;
+	}
+	if ((status = bmc_cli_load_mission(&com, m)) != 0)
+		goto out;
+
+	memset(&env, 0, sizeof env);
+	if (m->balloon.model == BMC_MODEL_PHYSICAL) {
+		spec.payload_mass_kg = m->balloon.payload_mass_kg;
+		spec.film_thickness_m = m->balloon.film_thickness_m;
+		spec.film_density_kgm3 = m->balloon.film_density_kgm3;
+		spec.target_altitude_m = m->balloon.target_altitude_m;
+		spec.free_lift = m->balloon.free_lift;
+		spec.gas_constant = m->balloon.gas == BMC_GAS_HYDROGEN ? BMC_R_HYDROGEN : BMC_R_HELIUM;
+		if ((rc = bmc_envelope_design(&spec, &env, &cause)) != BMC_OK) {
+			bmc_cli_error("fly", "%s", cause != NULL ? cause : "the envelope design failed.");
+			status = bmc_status_exit_code(rc);
+			goto out;
+		}
+	}
+	if ((rc = bmc_weather_from_mission(m, &w, &cause)) != BMC_OK) {
+		bmc_cli_error("fly", "%s", cause != NULL ? cause : "cannot read the weather.");
+		status = bmc_status_exit_code(rc);
+		goto out;
+	}
+	if ((rc = bmc_weather_check_launch(w, m->launch.latitude, m->launch.longitude, m->launch.time,
+					   &cause)) != BMC_OK) {
+		bmc_cli_error("fly", "%s", cause != NULL ? cause : "the launch is outside the weather data.");
+		status = bmc_status_exit_code(rc);
+		goto out;
+	}
+	ws = bmc_flight_ws_alloc();
+	tr = csv != NULL ? bmc_track_alloc() : NULL;
+	if (ws == NULL || (csv != NULL && tr == NULL)) {
+		bmc_cli_error("fly", "out of memory.");
+		status = 1;
+		goto out;
+	}
+	memset(&setup, 0, sizeof setup);
+	setup.mission = m;
+	setup.envelope = &env;
+	setup.weather = w;
+	setup.rtol_scale = 1.0;
+	bmc_member_nominal(m, &mem);
+	rc = bmc_flight_run(&setup, &mem, NULL, ws, &res, tr, &cause);
+	if (rc != BMC_OK) {
+		bmc_cli_error("fly", "the flight failed (%s): %s", bmc_flight_end_name(res.end),
+			      cause != NULL ? cause : "no reason given.");
+		status = rc == BMC_EINPUT ? 2 : 1;
+		goto out;
+	}
+	if (csv != NULL && (rc = write_csv(csv, tr, &cause)) != BMC_OK) {
+		bmc_cli_error("fly", "%s", cause != NULL ? cause : "cannot write the CSV track.");
+		status = 1;
+		goto out;
+	}
+	bmc_geo_inverse(m->launch.latitude, m->launch.longitude, res.landing_lat, res.landing_lon, &dist,
+			&bearing);
+	lon_land = bmc_geo_wrap_lon(res.landing_lon);
+	bmc_time_format(m->launch.time, m->launch.tz_offset_s, tbuf, sizeof tbuf);
+	if (com.json) {
+		struct bmc_json j;
+
+		bmc_json_init(&j, stdout, 1);
+		bmc_json_begin_object(&j, NULL);
+		bmc_json_string(&j, "model", m->balloon.model == BMC_MODEL_KINEMATIC ? "kinematic" : "physical");
+		bmc_json_number(&j, "max_altitude_m", res.max_altitude_m);
+		bmc_json_number(&j, "float_time_s", res.float_time_s);
+		bmc_json_number(&j, "termination_time_s", res.termination_time_s);
+		bmc_json_number(&j, "termination_altitude_m", res.termination_alt_m);
+		bmc_json_begin_object(&j, "landing");
+		bmc_json_number(&j, "lat", res.landing_lat);
+		bmc_json_number(&j, "lon", lon_land);
+		bmc_json_number(&j, "time_s", res.landing_time_s);
+		bmc_json_number(&j, "ground_m", res.ground_m);
+		bmc_json_end_object(&j);
+		bmc_json_begin_object(&j, "launch");
+		bmc_json_number(&j, "lat", m->launch.latitude);
+		bmc_json_number(&j, "lon", m->launch.longitude);
+		bmc_json_string(&j, "time", tbuf);
+		bmc_json_end_object(&j);
+		bmc_json_number(&j, "distance_km", dist / 1000.0);
+		bmc_json_number(&j, "bearing_deg", bearing);
+		bmc_json_number(&j, "gas_vented_kg", res.gas_vented_kg);
+		bmc_json_number(&j, "ballast_dropped_kg", res.ballast_dropped_kg);
+		bmc_json_int(&j, "steps", res.steps);
+		bmc_json_end_object(&j);
+		bmc_json_finish(&j);
+	} else {
+		printf("Launch      %s, %.5f N %.5f E, %s\n", m->launch.site[0] ? m->launch.site : "site",
+		       m->launch.latitude, m->launch.longitude, tbuf);
+		printf("Model       %s\n", m->balloon.model == BMC_MODEL_KINEMATIC ? "kinematic" : "physical");
+		printf("Float       %.0f m maximum, reached (99%%) %.0f s (%.2f h) after launch\n",
+		       res.max_altitude_m, res.float_time_s, res.float_time_s / 3600.0);
+		if (res.gas_vented_kg > 0)
+			printf("Vented      %.3f kg of gas at float\n", res.gas_vented_kg);
+		printf("Termination %.0f s (%.2f h) after launch at %.0f m, %.5f N %.5f E\n",
+		       res.termination_time_s, res.termination_time_s / 3600.0, res.termination_alt_m,
+		       res.termination_lat, bmc_geo_wrap_lon(res.termination_lon));
+		printf("Landing     %.5f N %.5f E, ground %.0f m, %.0f s (%.2f h) after launch\n",
+		       res.landing_lat, lon_land, res.ground_m, res.landing_time_s,
+		       res.landing_time_s / 3600.0);
+		printf("Distance    %.2f km from launch, bearing %.1f deg\n", dist / 1000.0, bearing);
+		if (csv != NULL && strcmp(csv, "-") != 0)
+			printf("Track       %d points written to %s\n", bmc_track_len(tr), csv);
+	}
+	status = 0;
+out:
+	if (cause != NULL)
+		bmc_cause_free(&cause);
+	bmc_track_free(tr);
+	bmc_flight_ws_free(ws);
+	bmc_weather_free(w);
+	free(m);
+	return status;
 }

@@ -3,6 +3,7 @@
 #include "config.h"
 
 #include <math.h>
+#include <stddef.h>
 
 #include "balloonmc/constants.h"
 #include "balloonmc/solar.h"
