@@ -1,2 +1,759 @@
-/* placeholder until the module lands */
-int main(void) { return 77; }
+/* Tests of the downloader: parsers, URLs against the documented formats, .idx parsing and range
+ * merging, the GRIB check, and transfers against tests/data/fetch/server.py on 127.0.0.1. */
+#include "config.h"
+
+#include <check.h>
+#include <dirent.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "balloonmc/cause.h"
+#include "balloonmc/fetch.h"
+
+#define FIXTURE BMC_TESTDATADIR "/fetch/gfs-subset.grib2"
+
+static char server_url[128];     /* "" when no server could be started */
+static char tmpdir[256];
+
+static struct bmc_fetch_cycle
+cyc(int y, int m, int d, int h)
+{
+	struct bmc_fetch_cycle c = { y, m, d, h };
+
+	return c;
+}
+
+static int
+dir_is_empty(const char *path)
+{
+	DIR *d = opendir(path);
+	struct dirent *e;
+	int n = 0;
+
+	if (d == NULL)
+		return 1;
+	while ((e = readdir(d)) != NULL)
+		if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
+			n++;
+	closedir(d);
+	return n == 0;
+}
+
+START_TEST(test_parse_cycle)
+{
+	struct bmc_fetch_cycle c;
+	char *cause = NULL;
+
+	ck_assert_int_eq(bmc_fetch_parse_cycle("2024022918", &c, &cause), BMC_OK);
+	ck_assert_int_eq(c.year, 2024);
+	ck_assert_int_eq(c.month, 2);
+	ck_assert_int_eq(c.day, 29);
+	ck_assert_int_eq(c.hour, 18);
+	ck_assert_int_eq(bmc_fetch_parse_cycle("2023022900", &c, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "YYYYMMDDHH"));
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_parse_cycle("2024060103", &c, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "00, 06, 12 and 18"));
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_parse_cycle("2024131200", &c, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_parse_cycle("20240601", &c, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_parse_cycle("2024-06-01", &c, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+}
+END_TEST
+
+START_TEST(test_parse_hours_region_levels)
+{
+	struct bmc_fetch_request r;
+	enum bmc_fetch_resolution res;
+	double s, n, w, e;
+	int a, b, st;
+	char *cause = NULL;
+
+	ck_assert_int_eq(bmc_fetch_parse_hours("0-24:3", &a, &b, &st, &cause), BMC_OK);
+	ck_assert(a == 0 && b == 24 && st == 3);
+	ck_assert_int_eq(bmc_fetch_parse_hours("72", &a, &b, &st, &cause), BMC_OK);
+	ck_assert(a == 72 && b == 72);
+	ck_assert_int_eq(bmc_fetch_parse_hours("6-12:1", &a, &b, &st, &cause), BMC_OK);
+	ck_assert(a == 6 && b == 12 && st == 1);
+	ck_assert_int_eq(bmc_fetch_parse_hours("12-6", &a, &b, &st, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_parse_hours("0-390", &a, &b, &st, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_parse_hours("0-24:", &a, &b, &st, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "A-B:STEP"));
+	bmc_cause_free(&cause);
+
+	ck_assert_int_eq(bmc_fetch_parse_region("30.5,40,-120,-100.25", &s, &n, &w, &e, &cause),
+			 BMC_OK);
+	ck_assert(s == 30.5 && n == 40 && w == -120 && e == -100.25);
+	ck_assert_int_eq(bmc_fetch_parse_region("40,30,0,10", &s, &n, &w, &e, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_parse_region("30,40,0", &s, &n, &w, &e, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_parse_region("-95,40,0,10", &s, &n, &w, &e, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+
+	bmc_fetch_request_init(&r);
+	ck_assert_int_eq(r.nlevels, 33);
+	ck_assert(r.levels_hpa[0] == 1000 && r.levels_hpa[32] == 1);
+	ck_assert_int_eq(bmc_fetch_parse_levels("1000, 850,0.4", &r, &cause), BMC_OK);
+	ck_assert_int_eq(r.nlevels, 3);
+	ck_assert(r.levels_hpa[1] == 850 && r.levels_hpa[2] == 0.4);
+	ck_assert_int_eq(bmc_fetch_parse_levels("all", &r, &cause), BMC_OK);
+	ck_assert_int_eq(r.all_levels, 1);
+	ck_assert_int_eq(bmc_fetch_parse_levels("500,1100", &r, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "1100"));
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_parse_levels("500,x", &r, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+
+	ck_assert_int_eq(bmc_fetch_parse_resolution("0p50", &res, &cause), BMC_OK);
+	ck_assert_int_eq(res, BMC_FETCH_0P50);
+	ck_assert_int_eq(bmc_fetch_parse_resolution("0.5", &res, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+}
+END_TEST
+
+START_TEST(test_request_check)
+{
+	struct bmc_fetch_request r;
+	char *cause = NULL;
+
+	bmc_fetch_request_init(&r);
+	ck_assert_int_eq(bmc_fetch_request_check(&r, &cause), BMC_OK);
+	r.ensemble = 31;
+	ck_assert_int_eq(bmc_fetch_request_check(&r, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+	r.ensemble = 5;
+	r.resolution = BMC_FETCH_1P00;
+	ck_assert_int_eq(bmc_fetch_request_check(&r, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "GEFS"));
+	bmc_cause_free(&cause);
+	r.resolution = BMC_FETCH_0P50;
+	r.hour_first = 246;
+	r.hour_last = 249;
+	ck_assert_int_eq(bmc_fetch_request_check(&r, &cause), BMC_EINPUT);  /* 6-hourly there */
+	bmc_cause_free(&cause);
+	r.ensemble = 0;
+	r.resolution = BMC_FETCH_0P25;
+	r.hour_first = 121;
+	r.hour_last = 122;
+	r.hour_step = 1;
+	ck_assert_int_eq(bmc_fetch_request_check(&r, &cause), BMC_EINPUT);  /* hourly to 120 */
+	bmc_cause_free(&cause);
+	r.hour_first = 0;
+	r.hour_last = 0;
+	r.timeout_s = 0;
+	ck_assert_int_eq(bmc_fetch_request_check(&r, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+}
+END_TEST
+
+/* The example URL of PHYSICS-REFERENCE.md 4.1, with our extra fields (LAND, VVEL, surface). */
+START_TEST(test_filter_url)
+{
+	struct bmc_fetch_request r;
+	struct bmc_fetch_cycle c = cyc(2024, 6, 1, 12);
+	char url[BMC_FETCH_URL_LEN];
+
+	bmc_fetch_request_init(&r);
+	r.nlevels = 2;
+	r.levels_hpa[0] = 100;
+	r.levels_hpa[1] = 250;
+	r.has_region = 1;
+	r.south = 30;
+	r.north = 40;
+	r.west = 250;
+	r.east = 260;
+	ck_assert_int_eq(bmc_fetch_filter_url(&r, &c, 6, 0, url, sizeof url), BMC_OK);
+	ck_assert_str_eq(url, "https://nomads.ncep.noaa.gov/cgi-bin/filter_gfs_0p25.pl"
+			 "?dir=%2Fgfs.20240601%2F12%2Fatmos&file=gfs.t12z.pgrb2.0p25.f006"
+			 "&var_HGT=on&var_LAND=on&var_TMP=on&var_UGRD=on&var_VGRD=on&var_VVEL=on"
+			 "&lev_100_mb=on&lev_250_mb=on&lev_surface=on"
+			 "&subregion=&leftlon=250&rightlon=260&toplat=40&bottomlat=30");
+
+	/* 0.5 degree: the pgrb2full file; sub-hPa levels as lev_0.4_mb; a base URL with a slash. */
+	r.resolution = BMC_FETCH_0P50;
+	r.has_region = 0;
+	r.nlevels = 1;
+	r.levels_hpa[0] = 0.4;
+	r.base_url = "http://127.0.0.1:8080/x/";
+	c = cyc(2011, 10, 8, 0);
+	ck_assert_int_eq(bmc_fetch_filter_url(&r, &c, 72, 0, url, sizeof url), BMC_OK);
+	ck_assert_str_eq(url, "http://127.0.0.1:8080/x/filter_gfs_0p50.pl"
+			 "?dir=%2Fgfs.20111008%2F00%2Fatmos&file=gfs.t00z.pgrb2full.0p50.f072"
+			 "&var_HGT=on&var_LAND=on&var_TMP=on&var_UGRD=on&var_VGRD=on&var_VVEL=on"
+			 "&lev_0.4_mb=on&lev_surface=on");
+
+	/* 1 degree, all levels. */
+	r.resolution = BMC_FETCH_1P00;
+	r.all_levels = 1;
+	r.base_url = NULL;
+	ck_assert_int_eq(bmc_fetch_filter_url(&r, &c, 0, 0, url, sizeof url), BMC_OK);
+	ck_assert_ptr_nonnull(strstr(url, "/filter_gfs_1p00.pl?dir=%2Fgfs.20111008%2F00%2Fatmos"
+				     "&file=gfs.t00z.pgrb2.1p00.f000&"));
+	ck_assert_ptr_nonnull(strstr(url, "&all_lev=on"));
+	ck_assert_ptr_null(strstr(url, "lev_surface"));
+
+	/* Hourly 0.25 degree hours need the _1hr script. */
+	r.resolution = BMC_FETCH_0P25;
+	r.hour_first = 0;
+	r.hour_last = 5;
+	r.hour_step = 1;
+	ck_assert_int_eq(bmc_fetch_filter_url(&r, &c, 1, 0, url, sizeof url), BMC_OK);
+	ck_assert_ptr_nonnull(strstr(url, "/filter_gfs_0p25_1hr.pl?"));
+
+	/* GEFS 0.5 degree a-files: member 1 and the control. */
+	bmc_fetch_request_init(&r);
+	r.ensemble = 30;
+	r.resolution = BMC_FETCH_0P50;
+	r.nlevels = 1;
+	r.levels_hpa[0] = 500;
+	c = cyc(2024, 6, 1, 6);
+	ck_assert_int_eq(bmc_fetch_filter_url(&r, &c, 240, 1, url, sizeof url), BMC_OK);
+	ck_assert_ptr_nonnull(strstr(url, "/cgi-bin/filter_gefs_atmos_0p50a.pl"
+				     "?dir=%2Fgefs.20240601%2F06%2Fatmos%2Fpgrb2ap5"
+				     "&file=gep01.t06z.pgrb2a.0p50.f240&"));
+	ck_assert_int_eq(bmc_fetch_filter_url(&r, &c, 0, 0, url, sizeof url), BMC_OK);
+	ck_assert_ptr_nonnull(strstr(url, "&file=gec00.t06z.pgrb2a.0p50.f000&"));
+	r.resolution = BMC_FETCH_0P25;
+	ck_assert_int_eq(bmc_fetch_filter_url(&r, &c, 3, 30, url, sizeof url), BMC_OK);
+	ck_assert_ptr_nonnull(strstr(url, "/filter_gefs_atmos_0p25s.pl"
+				     "?dir=%2Fgefs.20240601%2F06%2Fatmos%2Fpgrb2sp25"
+				     "&file=gep30.t06z.pgrb2s.0p25.f003&"));
+	/* A URL that does not fit is refused, not cut. */
+	ck_assert_int_eq(bmc_fetch_filter_url(&r, &c, 3, 30, url, 40), BMC_EINPUT);
+}
+END_TEST
+
+/* PHYSICS-REFERENCE.md 4.2. */
+START_TEST(test_bucket_url_and_names)
+{
+	struct bmc_fetch_request r;
+	struct bmc_fetch_cycle c = cyc(2024, 6, 1, 12);
+	char buf[BMC_FETCH_URL_LEN];
+
+	bmc_fetch_request_init(&r);
+	ck_assert_int_eq(bmc_fetch_bucket_url(&r, &c, 6, 0, buf, sizeof buf), BMC_OK);
+	ck_assert_str_eq(buf, "https://noaa-gfs-bdp-pds.s3.amazonaws.com/gfs.20240601/12/atmos/"
+			 "gfs.t12z.pgrb2.0p25.f006");
+	r.resolution = BMC_FETCH_0P50;
+	ck_assert_int_eq(bmc_fetch_bucket_url(&r, &c, 6, 0, buf, sizeof buf), BMC_OK);
+	ck_assert_str_eq(buf, "https://noaa-gfs-bdp-pds.s3.amazonaws.com/gfs.20240601/12/atmos/"
+			 "gfs.t12z.pgrb2.0p50.f006");
+	r.ensemble = 10;
+	ck_assert_int_eq(bmc_fetch_bucket_url(&r, &c, 6, 5, buf, sizeof buf), BMC_OK);
+	ck_assert_str_eq(buf, "https://noaa-gefs-pds.s3.amazonaws.com/gefs.20240601/12/atmos/"
+			 "pgrb2ap5/gep05.t12z.pgrb2a.0p50.f006");
+	ck_assert_int_eq(bmc_fetch_cache_name(&r, &c, 6, 5, buf, sizeof buf), BMC_OK);
+	ck_assert_str_eq(buf, "gep05.20240601.t12z.0p50.f006.grib2");
+	ck_assert_int_eq(bmc_fetch_cache_name(&r, &c, 120, 0, buf, sizeof buf), BMC_OK);
+	ck_assert_str_eq(buf, "gec00.20240601.t12z.0p50.f120.grib2");
+	r.ensemble = 0;
+	r.resolution = BMC_FETCH_1P00;
+	r.base_url = "http://mirror.example/gfs";
+	ck_assert_int_eq(bmc_fetch_bucket_url(&r, &c, 384, 0, buf, sizeof buf), BMC_OK);
+	ck_assert_str_eq(buf, "http://mirror.example/gfs/gfs.20240601/12/atmos/"
+			 "gfs.t12z.pgrb2.1p00.f384");
+	ck_assert_int_eq(bmc_fetch_cache_name(&r, &c, 384, 0, buf, sizeof buf), BMC_OK);
+	ck_assert_str_eq(buf, "gfs.20240601.t12z.1p00.f384.grib2");
+	bmc_fetch_member_name(&r, 0, buf, sizeof buf);
+	ck_assert_str_eq(buf, "gfs");
+	ck_assert_int_eq(bmc_fetch_cache_name(&r, &c, 384, 0, buf, 10), BMC_EINPUT);
+}
+END_TEST
+
+START_TEST(test_cache_dir)
+{
+	char buf[512], *cause = NULL;
+
+	setenv("XDG_CACHE_HOME", "/var/tmp/xdg", 1);
+	ck_assert_int_eq(bmc_fetch_cache_dir(buf, sizeof buf, &cause), BMC_OK);
+	ck_assert_str_eq(buf, "/var/tmp/xdg/balloonmc");
+	unsetenv("XDG_CACHE_HOME");
+	setenv("HOME", "/home/flight", 1);
+	ck_assert_int_eq(bmc_fetch_cache_dir(buf, sizeof buf, &cause), BMC_OK);
+	ck_assert_str_eq(buf, "/home/flight/.cache/balloonmc");
+	setenv("XDG_CACHE_HOME", "relative", 1);   /* not absolute: ignored (XDG spec) */
+	ck_assert_int_eq(bmc_fetch_cache_dir(buf, sizeof buf, &cause), BMC_OK);
+	ck_assert_str_eq(buf, "/home/flight/.cache/balloonmc");
+	unsetenv("HOME");
+	ck_assert_int_eq(bmc_fetch_cache_dir(buf, sizeof buf, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "--out"));
+	bmc_cause_free(&cause);
+}
+END_TEST
+
+static char *
+slurp(const char *path, size_t *len)
+{
+	FILE *f = fopen(path, "rb");
+	char *s;
+	long n;
+
+	ck_assert_ptr_nonnull(f);
+	fseek(f, 0, SEEK_END);
+	n = ftell(f);
+	rewind(f);
+	s = malloc((size_t)n + 1);
+	ck_assert_ptr_nonnull(s);
+	ck_assert_uint_eq(fread(s, 1, (size_t)n, f), (size_t)n);
+	s[n] = '\0';
+	fclose(f);
+	*len = (size_t)n;
+	return s;
+}
+
+/* The fixture's .idx: offsets written from grib_ls -p offset (see tests/data/fetch). */
+START_TEST(test_idx_parse)
+{
+	struct bmc_fetch_idx_record *v;
+	size_t n, len;
+	char *cause = NULL, *text = slurp(FIXTURE ".idx", &len);
+	static const char multi[] =
+		"1:0:d=2024060112:PRMSL:mean sea level:6 hour fcst:\n"
+		"2.1:1000:d=2024060112:UGRD:10 m above ground:6 hour fcst:\n"
+		"2.2:1000:d=2024060112:VGRD:10 m above ground:6 hour fcst:\n"
+		"586:423312699:d=2026083000:TMAX:2 m above ground:0-6 hour max fcst:\r\n";
+
+	ck_assert_int_eq(bmc_fetch_idx_parse(text, len, &v, &n, &cause), BMC_OK);
+	ck_assert_uint_eq(n, 17);
+	ck_assert_int_eq(v[0].offset, 0);
+	ck_assert_int_eq(v[0].end, 15864);          /* gh 100 hPa: totalLength 15865 */
+	ck_assert_str_eq(v[0].var, "HGT");
+	ck_assert_str_eq(v[0].level, "100 mb");
+	ck_assert_int_eq(v[14].offset, 183635);
+	ck_assert_int_eq(v[14].end, 198093);        /* v 500 hPa: 14459 bytes */
+	ck_assert_str_eq(v[16].var, "LAND");
+	ck_assert_str_eq(v[16].level, "surface");
+	ck_assert_int_eq(v[16].end, -1);
+	free(v);
+	free(text);
+
+	ck_assert_int_eq(bmc_fetch_idx_parse(multi, strlen(multi), &v, &n, &cause), BMC_OK);
+	ck_assert_uint_eq(n, 4);
+	ck_assert_int_eq(v[0].end, 999);
+	ck_assert_int_eq(v[1].end, 423312698);      /* 2.1 and 2.2 are one message */
+	ck_assert_int_eq(v[2].offset, 1000);
+	ck_assert_int_eq(v[2].end, 423312698);
+	ck_assert_str_eq(v[3].var, "TMAX");
+	ck_assert_str_eq(v[3].level, "2 m above ground");
+	free(v);
+
+	ck_assert_int_eq(bmc_fetch_idx_parse("1:x:d=1:HGT:500 mb:anl:\n", 24, &v, &n, &cause),
+			 BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "line 1"));
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_idx_parse("1:10:d=1:HGT:500 mb:anl:\n2:5:d=1:TMP:500 mb:anl:\n",
+					     50, &v, &n, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "line 2"));
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_idx_parse("<html>\n", 7, &v, &n, &cause), BMC_EINPUT);
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_idx_parse("", 0, &v, &n, &cause), BMC_OK);
+	ck_assert_uint_eq(n, 0);
+	free(v);
+}
+END_TEST
+
+static struct bmc_fetch_idx_record
+rec(const char *var, const char *level)
+{
+	struct bmc_fetch_idx_record r;
+
+	memset(&r, 0, sizeof r);
+	snprintf(r.var, sizeof r.var, "%s", var);
+	snprintf(r.level, sizeof r.level, "%s", level);
+	return r;
+}
+
+START_TEST(test_idx_wanted)
+{
+	struct bmc_fetch_request r;
+	struct bmc_fetch_idx_record x;
+
+	bmc_fetch_request_init(&r);
+	r.nlevels = 2;
+	r.levels_hpa[0] = 500;
+	r.levels_hpa[1] = 0.4;
+	x = rec("UGRD", "500 mb");
+	ck_assert(bmc_fetch_idx_wanted(&r, &x));
+	x = rec("VVEL", "0.4 mb");
+	ck_assert(bmc_fetch_idx_wanted(&r, &x));
+	x = rec("UGRD", "250 mb");
+	ck_assert(!bmc_fetch_idx_wanted(&r, &x));
+	x = rec("RH", "500 mb");
+	ck_assert(!bmc_fetch_idx_wanted(&r, &x));
+	x = rec("HGT", "surface");
+	ck_assert(bmc_fetch_idx_wanted(&r, &x));
+	x = rec("LAND", "surface");
+	ck_assert(bmc_fetch_idx_wanted(&r, &x));
+	x = rec("TMP", "surface");
+	ck_assert(!bmc_fetch_idx_wanted(&r, &x));
+	x = rec("TMAX", "2 m above ground");
+	ck_assert(!bmc_fetch_idx_wanted(&r, &x));
+	x = rec("UGRD", "5000 mb");                 /* "500 mb" must match whole */
+	ck_assert(!bmc_fetch_idx_wanted(&r, &x));
+	r.all_levels = 1;
+	x = rec("TMP", "250 mb");
+	ck_assert(bmc_fetch_idx_wanted(&r, &x));
+	x = rec("UGRD", "30-0 mb above ground");
+	ck_assert(!bmc_fetch_idx_wanted(&r, &x));
+	x = rec("TMP", "2 m above ground");
+	ck_assert(!bmc_fetch_idx_wanted(&r, &x));
+}
+END_TEST
+
+START_TEST(test_ranges_merge)
+{
+	struct bmc_fetch_range a[] = { { 30, 39 }, { 10, 19 }, { 0, 9 }, { 20, 25 }, { 50, 60 },
+				       { 55, 58 } };
+	struct bmc_fetch_range b[] = { { 100, -1 }, { 0, 9 }, { 10, 99 } };
+	struct bmc_fetch_range c[] = { { 5, -1 }, { 10, 20 } };
+	size_t n;
+
+	n = bmc_fetch_ranges_merge(a, 6);
+	ck_assert_uint_eq(n, 3);
+	ck_assert(a[0].first == 0 && a[0].last == 25);
+	ck_assert(a[1].first == 30 && a[1].last == 39);
+	ck_assert(a[2].first == 50 && a[2].last == 60);
+	n = bmc_fetch_ranges_merge(b, 3);
+	ck_assert_uint_eq(n, 1);
+	ck_assert(b[0].first == 0 && b[0].last == -1);
+	n = bmc_fetch_ranges_merge(c, 2);
+	ck_assert_uint_eq(n, 1);
+	ck_assert(c[0].first == 5 && c[0].last == -1);
+	ck_assert_uint_eq(bmc_fetch_ranges_merge(c, 0), 0);
+}
+END_TEST
+
+static void
+write_head(const char *from, const char *to, long bytes)
+{
+	size_t len;
+	char *s = slurp(from, &len);
+	FILE *f = fopen(to, "wb");
+
+	ck_assert_ptr_nonnull(f);
+	ck_assert_uint_eq(fwrite(s, 1, (size_t)bytes, f), (size_t)bytes);
+	fclose(f);
+	free(s);
+}
+
+/* The fixture holds gh, t, u, v (and w) at 100, 250, 500 hPa for 2011-10-08 00 UTC + 72 h
+ * (grib_ls). */
+START_TEST(test_check_grib)
+{
+	struct bmc_fetch_request r;
+	struct bmc_fetch_cycle c = cyc(2011, 10, 8, 0), other = cyc(2011, 10, 8, 6);
+	char path[512], *cause = NULL;
+	FILE *f;
+
+	bmc_fetch_request_init(&r);
+	ck_assert_int_eq(bmc_fetch_parse_levels("500,250,100", &r, &cause), BMC_OK);
+	ck_assert_int_eq(bmc_fetch_check_grib(FIXTURE, &r, &c, 72, &cause), BMC_OK);
+	ck_assert_int_eq(bmc_fetch_check_grib(FIXTURE, &r, NULL, -1, &cause), BMC_OK);
+	ck_assert_int_eq(bmc_fetch_check_grib(FIXTURE, &r, &c, 48, &cause), BMC_EFAIL);
+	ck_assert_ptr_nonnull(strstr(cause, "hour 72"));
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_check_grib(FIXTURE, &r, &other, 72, &cause), BMC_EFAIL);
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_parse_levels("500,300", &r, &cause), BMC_OK);
+	ck_assert_int_eq(bmc_fetch_check_grib(FIXTURE, &r, &c, 72, &cause), BMC_EFAIL);
+	ck_assert_ptr_nonnull(strstr(cause, "no u at 300 hPa"));
+	bmc_cause_free(&cause);
+	r.all_levels = 1;
+	ck_assert_int_eq(bmc_fetch_check_grib(FIXTURE, &r, &c, 72, &cause), BMC_OK);
+
+	/* The first 100 hPa block only (gh, t, w, u, v: 67047 bytes): one complete level. */
+	snprintf(path, sizeof path, "%s/one-level.grib2", tmpdir);
+	write_head(FIXTURE, path, 67047);
+	ck_assert_int_eq(bmc_fetch_check_grib(path, &r, &c, 72, &cause), BMC_EFAIL);
+	ck_assert_ptr_nonnull(strstr(cause, "at 1 pressure level;"));
+	bmc_cause_free(&cause);
+	/* Cut inside the second message. */
+	snprintf(path, sizeof path, "%s/cut.grib2", tmpdir);
+	write_head(FIXTURE, path, 20000);
+	ck_assert_int_eq(bmc_fetch_check_grib(path, &r, &c, 72, &cause), BMC_EFAIL);
+	ck_assert_ptr_nonnull(strstr(cause, "truncated or corrupt after 1 GRIB messages"));
+	bmc_cause_free(&cause);
+	snprintf(path, sizeof path, "%s/page.html", tmpdir);
+	f = fopen(path, "w");
+	fputs("<html>No such file</html>\n", f);
+	fclose(f);
+	ck_assert_int_eq(bmc_fetch_check_grib(path, &r, &c, 72, &cause), BMC_EFAIL);
+	ck_assert_ptr_nonnull(strstr(cause, "no GRIB message (it begins '<html>No such file"));
+	bmc_cause_free(&cause);
+	ck_assert_int_eq(bmc_fetch_check_grib("/nonexistent/x.grib2", &r, &c, 72, &cause), BMC_EFAIL);
+	ck_assert_ptr_nonnull(strstr(cause, "cannot open"));
+	bmc_cause_free(&cause);
+}
+END_TEST
+
+static void
+net_request(struct bmc_fetch_request *r, const char *mode, const char *out)
+{
+	static char base[256];
+	char *cause = NULL;
+
+	bmc_fetch_request_init(r);
+	snprintf(base, sizeof base, "%s/%s/cgi-bin", server_url, mode);
+	r->base_url = base;
+	r->out_dir = out;
+	r->cycle = cyc(2011, 10, 8, 0);
+	r->hour_first = r->hour_last = 72;
+	r->resolution = BMC_FETCH_1P00;
+	r->timeout_s = 2;
+	r->retries = 0;
+	r->backoff_s = 0.1;
+	ck_assert_int_eq(bmc_fetch_parse_levels("500,250", r, &cause), BMC_OK);
+}
+
+struct events {
+	int start, done, bytes, retry, present;
+	volatile int cancel;
+	int cancel_on_bytes;
+};
+
+static void
+count_events(void *arg, const struct bmc_fetch_progress *p)
+{
+	struct events *e = arg;
+
+	switch (p->event) {
+	case BMC_FETCH_EV_START: e->start++; break;
+	case BMC_FETCH_EV_DONE: e->done++; break;
+	case BMC_FETCH_EV_BYTES:
+		e->bytes++;
+		if (e->cancel_on_bytes && p->bytes > 0)
+			e->cancel = 1;
+		break;
+	case BMC_FETCH_EV_RETRY: e->retry++; break;
+	case BMC_FETCH_EV_PRESENT: e->present++; break;
+	default: break;
+	}
+}
+
+START_TEST(test_run_success_and_resume)
+{
+	struct bmc_fetch_request r;
+	struct bmc_fetch_result res;
+	struct events ev;
+	char out[512], *cause = NULL;
+	struct bmc_fetch_cycle c = cyc(2011, 10, 8, 0);
+
+	if (server_url[0] == '\0')
+		return;
+	snprintf(out, sizeof out, "%s/ok/sub", tmpdir);    /* created with its parent */
+	net_request(&r, "500once", out);
+	r.retries = 1;
+	memset(&ev, 0, sizeof ev);
+	r.progress = count_events;
+	r.progress_arg = &ev;
+	ck_assert_int_eq(bmc_fetch_run(&r, &res, &cause), BMC_OK);
+	ck_assert_int_eq(res.nfiles, 1);
+	ck_assert_ptr_nonnull(strstr(res.files[0].path, "/ok/sub/gfs.20111008.t00z.1p00.f072.grib2"));
+	ck_assert_int_eq(res.files[0].present, 0);
+	ck_assert_int_eq(ev.retry, 1);
+	ck_assert_int_eq(ev.start, 1);
+	ck_assert_int_eq(ev.done, 1);
+	ck_assert_int_eq(bmc_fetch_check_grib(res.files[0].path, &r, &c, 72, &cause), BMC_OK);
+	bmc_fetch_result_free(&res);
+
+	memset(&ev, 0, sizeof ev);
+	net_request(&r, "404", out);     /* would fail if it asked the server */
+	r.progress = count_events;
+	r.progress_arg = &ev;
+	ck_assert_int_eq(bmc_fetch_run(&r, &res, &cause), BMC_OK);
+	ck_assert_int_eq(res.files[0].present, 1);
+	ck_assert_int_eq(ev.present, 1);
+	ck_assert_int_eq(ev.start, 0);
+	bmc_fetch_result_free(&res);
+	bmc_fetch_result_free(NULL);
+}
+END_TEST
+
+START_TEST(test_run_failures_leave_nothing)
+{
+	static const char *const modes[] = { "404", "truncated", "truncgrib", "notgrib" };
+	static const char *const says[] = { "HTTP 404", "ended early", "truncated or corrupt",
+					    "no GRIB message" };
+	struct bmc_fetch_request r;
+	struct bmc_fetch_result res;
+	char out[512], *cause = NULL;
+	size_t i;
+
+	if (server_url[0] == '\0')
+		return;
+	for (i = 0; i < 4; i++) {
+		snprintf(out, sizeof out, "%s/fail%zu", tmpdir, i);
+		net_request(&r, modes[i], out);
+		ck_assert_int_eq(bmc_fetch_run(&r, &res, &cause), BMC_EFAIL);
+		ck_assert_msg(strstr(cause, says[i]) != NULL, "%s: %s", modes[i], cause);
+		ck_assert_msg(dir_is_empty(out), "%s left a file", modes[i]);
+		bmc_cause_free(&cause);
+		bmc_fetch_result_free(&res);
+	}
+	/* An --out that is a file. */
+	net_request(&r, "success", FIXTURE);
+	ck_assert_int_eq(bmc_fetch_run(&r, &res, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "is not a directory"));
+	bmc_cause_free(&cause);
+	bmc_fetch_result_free(&res);
+}
+END_TEST
+
+/* The cancel flag, set from the progress callback mid-transfer, stops it and cleans up. */
+START_TEST(test_run_cancel)
+{
+	struct bmc_fetch_request r;
+	struct bmc_fetch_result res;
+	struct events ev;
+	char out[512], *cause = NULL;
+	time_t t0 = time(NULL);
+
+	if (server_url[0] == '\0')
+		return;
+	snprintf(out, sizeof out, "%s/cancel", tmpdir);
+	net_request(&r, "stall", out);
+	r.timeout_s = 20;
+	memset(&ev, 0, sizeof ev);
+	ev.cancel_on_bytes = 1;
+	r.progress = count_events;
+	r.progress_arg = &ev;
+	r.cancel = &ev.cancel;
+	ck_assert_int_eq(bmc_fetch_run(&r, &res, &cause), BMC_ECANCEL);
+	ck_assert_ptr_nonnull(strstr(cause, "interrupted"));
+	ck_assert(time(NULL) - t0 < 5);
+	ck_assert(dir_is_empty(out));
+	bmc_cause_free(&cause);
+	bmc_fetch_result_free(&res);
+}
+END_TEST
+
+/* now = 2011-10-08 13:20 UTC; the server has cycles up to 00 UTC: probes 12, 06, then 00. */
+START_TEST(test_latest)
+{
+	struct bmc_fetch_request r;
+	struct bmc_fetch_cycle c;
+	char *cause = NULL, base[256];
+	time_t now = 1318032000 + 13 * 3600 + 20 * 60;  /* 1318032000 = 2011-10-08T00:00Z */
+
+	if (server_url[0] == '\0')
+		return;
+	net_request(&r, "latest-2011100800", tmpdir);
+	ck_assert_int_eq(bmc_fetch_latest(&r, now, &c, &cause), BMC_OK);
+	ck_assert(c.year == 2011 && c.month == 10 && c.day == 8 && c.hour == 0);
+	r.method = BMC_FETCH_IDX;
+	snprintf(base, sizeof base, "%s/latest-2011100800", server_url);
+	r.base_url = base;
+	ck_assert_int_eq(bmc_fetch_latest(&r, now, &c, &cause), BMC_OK);
+	ck_assert(c.year == 2011 && c.month == 10 && c.day == 8 && c.hour == 0);
+	/* 2011-10-10 13:20 is 61 h later: more than 48 h back, so none. */
+	ck_assert_int_eq(bmc_fetch_latest(&r, now + 48 * 3600, &c, &cause), BMC_EFAIL);
+	ck_assert_ptr_nonnull(strstr(cause, "no cycle of the last 48 hours"));
+	bmc_cause_free(&cause);
+	/* A network failure is not "no cycle". */
+	net_request(&r, "stall", tmpdir);
+	r.timeout_s = 1;
+	ck_assert_int_eq(bmc_fetch_latest(&r, now, &c, &cause), BMC_EFAIL);
+	ck_assert_ptr_nonnull(strstr(cause, "stalled"));
+	bmc_cause_free(&cause);
+}
+END_TEST
+
+static pid_t
+start_server(void)
+{
+	const char *py = getenv("PYTHON3");
+	char port_file[300], log_file[300], line[32];
+	pid_t pid;
+	FILE *f;
+	int i;
+
+	if (py == NULL || py[0] == '\0' || access(py, X_OK) != 0)
+		py = "/usr/bin/python3";
+	if (access(py, X_OK) != 0)
+		return -1;
+	snprintf(port_file, sizeof port_file, "%s/port", tmpdir);
+	snprintf(log_file, sizeof log_file, "%s/server.log", tmpdir);
+	pid = fork();
+	if (pid == 0) {
+		execl(py, py, BMC_TESTDATADIR "/fetch/server.py", "--fixture", FIXTURE, "--port-file",
+		      port_file, "--log", log_file, (char *)NULL);
+		_exit(127);
+	}
+	for (i = 0; i < 200; i++) {
+		struct timespec ts = { 0, 25 * 1000 * 1000 };
+
+		if ((f = fopen(port_file, "r")) != NULL) {
+			if (fgets(line, sizeof line, f) != NULL) {
+				fclose(f);
+				snprintf(server_url, sizeof server_url, "http://127.0.0.1:%d", atoi(line));
+				return pid;
+			}
+			fclose(f);
+		}
+		nanosleep(&ts, NULL);
+	}
+	kill(pid, SIGTERM);
+	waitpid(pid, NULL, 0);
+	return -1;
+}
+
+int
+main(void)
+{
+	Suite *s = suite_create("fetch");
+	TCase *tc = tcase_create("core"), *net = tcase_create("net");
+	SRunner *sr;
+	char cmd[300];
+	pid_t server;
+	int failed;
+
+	snprintf(tmpdir, sizeof tmpdir, "%s/bmc-fetch.XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR")
+										: "/tmp");
+	if (mkdtemp(tmpdir) == NULL)
+		return 99;
+	server = start_server();
+	if (server < 0)
+		fprintf(stderr, "test_fetch: no python3, the network tests are skipped\n");
+	tcase_add_test(tc, test_parse_cycle);
+	tcase_add_test(tc, test_parse_hours_region_levels);
+	tcase_add_test(tc, test_request_check);
+	tcase_add_test(tc, test_filter_url);
+	tcase_add_test(tc, test_bucket_url_and_names);
+	tcase_add_test(tc, test_cache_dir);
+	tcase_add_test(tc, test_idx_parse);
+	tcase_add_test(tc, test_idx_wanted);
+	tcase_add_test(tc, test_ranges_merge);
+	tcase_add_test(tc, test_check_grib);
+	tcase_add_test(net, test_run_success_and_resume);
+	tcase_add_test(net, test_run_failures_leave_nothing);
+	tcase_add_test(net, test_run_cancel);
+	tcase_add_test(net, test_latest);
+	tcase_set_timeout(net, 30);
+	suite_add_tcase(s, tc);
+	suite_add_tcase(s, net);
+	sr = srunner_create(s);
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	if (server > 0) {
+		kill(server, SIGTERM);
+		waitpid(server, NULL, 0);
+	}
+	snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+	if (system(cmd) != 0)
+		failed += 0;
+	return failed == 0 ? 0 : 1;
+}

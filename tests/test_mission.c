@@ -116,6 +116,24 @@ START_TEST(test_termination_forms)
 }
 END_TEST
 
+/* A list continues on indented lines, as balloonmc fetch prints it. */
+START_TEST(test_files_continuation)
+{
+	struct bmc_mission m;
+	char *cause = NULL, text[4096];
+	const char *g = BMC_SRCDATADIR "/weather/gfs.20111008.t00z.2p5deg.f072.grib2";
+
+	snprintf(text, sizeof text, "[weather]\nsource = gfs\nfiles = %s,\n    %s\n[launch]\nsite = x\n",
+		 g, g);
+	ck_assert_int_eq(load_text(text, &m, &cause), BMC_OK);
+	ck_assert_int_eq(m.weather.nfiles, 2);
+	ck_assert_str_eq(m.weather.files[1], g);
+	ck_assert_int_eq(load_text("[launch]\nsite = a\n    b\n", &m, &cause), BMC_EINPUT);
+	ck_assert_ptr_nonnull(strstr(cause, "only lists"));
+	bmc_cause_free(&cause);
+}
+END_TEST
+
 START_TEST(test_control_events)
 {
 	struct bmc_mission m;
@@ -296,6 +314,7 @@ main(void)
 	tcase_add_test(tc, test_default_file_resolves_weather);
 	tcase_add_test(tc, test_overrides);
 	tcase_add_test(tc, test_termination_forms);
+	tcase_add_test(tc, test_files_continuation);
 	tcase_add_test(tc, test_control_events);
 	tcase_add_loop_test(tc, test_bad_inputs, 0, (int)(sizeof bad / sizeof bad[0]));
 	tcase_add_test(tc, test_missing_and_empty_and_binary);

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "balloonmc/cause.h"
 #include "balloonmc/fetch.h"
@@ -121,12 +122,13 @@ print_result(const struct bmc_fetch_request *r, const struct bmc_fetch_result *r
 	snprintf(cyc, sizeof cyc, "%04d%02d%02d%02d", res->cycle.year, res->cycle.month,
 		 res->cycle.day, res->cycle.hour);
 	for (i = 0; i < res->nfiles; i++)
-		len += strlen(res->files[i].path) + 1;
+		len += strlen(res->files[i].path) + 8;
 	line = malloc(len + 1);
 	if (line != NULL) {
 		strcpy(line, "files =");
+		/* One path per line: the mission file continues a list on indented lines. */
 		for (i = 0; i < res->nfiles; i++) {
-			strcat(line, " ");
+			strcat(line, i == 0 ? " " : ",\n    ");
 			strcat(line, res->files[i].path);
 		}
 	}
@@ -169,7 +171,7 @@ bmc_cmd_fetch(int argc, char **argv)
 	struct bmc_cli_common common;
 	struct meter meter;
 	const char *v, *cycle = "latest";
-	char *cause = NULL;
+	char *cause = NULL, cwd[512], outabs[900];
 	int i, k, rc, res_given = 0, levels_given = 0;
 	long n;
 	double d;
@@ -286,6 +288,15 @@ bmc_cmd_fetch(int argc, char **argv)
 	if (r.has_region && r.method == BMC_FETCH_IDX)
 		fprintf(stderr, "balloonmc fetch: the idx method cannot cut a region; the files "
 			"hold the whole grid.\n");
+	/* The printed paths go into missions: make them absolute. */
+	if (r.out_dir != NULL && r.out_dir[0] != '/') {
+		if (getcwd(cwd, sizeof cwd) == NULL ||
+		    snprintf(outabs, sizeof outabs, "%s/%s", cwd, r.out_dir) >= (int)sizeof outabs) {
+			bmc_cli_error(CMD, "--out: cannot make '%s' an absolute path.", r.out_dir);
+			return 2;
+		}
+		r.out_dir = outabs;
+	}
 	if (bmc_fetch_request_check(&r, &cause) != BMC_OK)
 		return bad_value("the request", &cause);
 

@@ -656,9 +656,10 @@ file_head(const char *path, char *buf, size_t n)
 	fclose(f);
 }
 
-int
-bmc_fetch_check_grib(const char *path, const struct bmc_fetch_request *r,
-		     const struct bmc_fetch_cycle *c, int hour, char **cause)
+/* bmc_fetch_check_grib for the file path, named shown in messages. */
+static int
+check_grib(const char *path, const char *shown, const struct bmc_fetch_request *r,
+	   const struct bmc_fetch_cycle *c, int hour, char **cause)
 {
 	static const char *const need[] = { "u", "v", "gh", "t" };
 	double levels[256];
@@ -669,7 +670,7 @@ bmc_fetch_check_grib(const char *path, const struct bmc_fetch_request *r,
 
 	f = fopen(path, "rb");
 	if (f == NULL) {
-		bmc_cause_set(cause, "cannot open %s: %s.", path, strerror(errno));
+		bmc_cause_set(cause, "cannot open %s: %s.", shown, strerror(errno));
 		return BMC_EFAIL;
 	}
 	while ((h = codes_handle_new_from_file(NULL, f, PRODUCT_GRIB, &err)) != NULL) {
@@ -693,7 +694,7 @@ bmc_fetch_check_grib(const char *path, const struct bmc_fetch_request *r,
 				  tm != c->hour * 100L || (hour >= 0 && step != hour))) {
 			fclose(f);
 			bmc_cause_set(cause, "%s holds the forecast of %08ld %04ld UTC for hour %ld, "
-				      "not the asked cycle %04d%02d%02d %02d00 UTC hour %d.", path,
+				      "not the asked cycle %04d%02d%02d %02d00 UTC hour %d.", shown,
 				      date, tm, step, c->year, c->month, c->day, c->hour, hour);
 			return BMC_EFAIL;
 		}
@@ -720,14 +721,14 @@ bmc_fetch_check_grib(const char *path, const struct bmc_fetch_request *r,
 	fclose(f);
 	if (err != 0) {
 		bmc_cause_set(cause, "%s is truncated or corrupt after %d GRIB messages (eccodes: %s).",
-			      path, nmsg, codes_get_error_message(err));
+			      shown, nmsg, codes_get_error_message(err));
 		return BMC_EFAIL;
 	}
 	if (nmsg == 0) {
 		char head[64];
 
 		file_head(path, head, sizeof head);
-		bmc_cause_set(cause, "%s holds no GRIB message%s%s%s.", path,
+		bmc_cause_set(cause, "%s holds no GRIB message%s%s%s.", shown,
 			      head[0] != '\0' ? " (it begins '" : "", head,
 			      head[0] != '\0' ? "')" : "");
 		return BMC_EFAIL;
@@ -737,7 +738,7 @@ bmc_fetch_check_grib(const char *path, const struct bmc_fetch_request *r,
 			complete += found[i] == 15;
 		if (complete < 2) {
 			bmc_cause_set(cause, "%s holds u, v, gh and t together at %d pressure level%s; "
-				      "a flight needs at least 2.", path, complete,
+				      "a flight needs at least 2.", shown, complete,
 				      complete == 1 ? "" : "s");
 			return BMC_EFAIL;
 		}
@@ -749,13 +750,20 @@ bmc_fetch_check_grib(const char *path, const struct bmc_fetch_request *r,
 		for (k = 0; k < 4; k++) {
 			if (i == nlev || !(found[i] & (1u << k))) {
 				bmc_cause_set(cause, "%s has no %s at %g hPa, which was asked for "
-					      "(each asked level needs u, v, gh and t).", path, need[k],
+					      "(each asked level needs u, v, gh and t).", shown, need[k],
 					      r->levels_hpa[j]);
 				return BMC_EFAIL;
 			}
 		}
 	}
 	return BMC_OK;
+}
+
+int
+bmc_fetch_check_grib(const char *path, const struct bmc_fetch_request *r,
+		     const struct bmc_fetch_cycle *c, int hour, char **cause)
+{
+	return check_grib(path, path, r, c, hour, cause);
 }
 
 /* ---- HTTP ---- */
@@ -774,7 +782,19 @@ struct xfer {
 	double before;           /* bytes of earlier ranges of the same file */
 	double total;            /* known size of the whole file (0: unknown) */
 	char ua[64];
+	double last_bytes;       /* stall watch: bytes at the last change, and when */
+	double last_change;
+	int stalled;
 };
+
+static double
+mono_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static size_t
 on_data(char *data, size_t size, size_t nmemb, void *arg)
@@ -814,8 +834,18 @@ on_progress(void *arg, curl_off_t dltotal, curl_off_t dlnow, curl_off_t ultotal,
 
 	(void)ultotal;
 	(void)ulnow;
+	double t = mono_s();
+
 	if (x->r->cancel != NULL && *x->r->cancel)
 		return 1;
+	/* curl's own low-speed check averages over ~5 s; this one fails after timeout_s idle. */
+	if ((double)dlnow != x->last_bytes) {
+		x->last_bytes = (double)dlnow;
+		x->last_change = t;
+	} else if (t - x->last_change > x->r->timeout_s) {
+		x->stalled = 1;
+		return 1;
+	}
 	if (x->r->progress != NULL && x->p.name != NULL) {
 		x->p.event = BMC_FETCH_EV_BYTES;
 		x->p.bytes = x->before + (double)dlnow;
@@ -866,13 +896,14 @@ http_get(struct xfer *x, const char *url, const char *range, int nobody, struct 
 	 long *code, char **cause)
 {
 	const struct bmc_fetch_request *r = x->r;
-	char errbuf[CURL_ERROR_SIZE], why[CURL_ERROR_SIZE + 128];
+	char errbuf[CURL_ERROR_SIZE], why[CURL_ERROR_SIZE + 1200], shown[1024];
 	double delay = r->backoff_s;
 	int attempt, attempts = r->retries + 1, retry;
 	long low = (long)ceil(r->timeout_s);
 	CURLcode cc;
 	CURL *h;
 
+	snprintf(shown, sizeof shown, "%.*s", (int)strcspn(url, "?"), url);
 	h = curl_easy_init();
 	if (h == NULL) {
 		bmc_cause_set(cause, "libcurl could not start a transfer.");
@@ -901,7 +932,14 @@ http_get(struct xfer *x, const char *url, const char *range, int nobody, struct 
 			curl_easy_setopt(h, CURLOPT_RANGE, range);
 		if (nobody)
 			curl_easy_setopt(h, CURLOPT_NOBODY, 1L);
+		x->last_bytes = 0;
+		x->last_change = mono_s();
+		x->stalled = 0;
 		cc = curl_easy_perform(h);
+		if (cc == CURLE_ABORTED_BY_CALLBACK && x->stalled)
+			cc = CURLE_OPERATION_TIMEDOUT;
+		else
+			x->stalled = 0;
 		curl_easy_getinfo(h, CURLINFO_RESPONSE_CODE, code);
 		if (cc == CURLE_ABORTED_BY_CALLBACK && cancelled(r)) {
 			curl_easy_cleanup(h);
@@ -913,7 +951,7 @@ http_get(struct xfer *x, const char *url, const char *range, int nobody, struct 
 				curl_easy_cleanup(h);
 				bmc_cause_set(cause, "%s answered a Range request with HTTP %ld instead of "
 					      "206 Partial Content; use --method filter with this "
-					      "server.", url, *code);
+					      "server.", shown, *code);
 				return BMC_EFAIL;
 			}
 			curl_easy_cleanup(h);
@@ -921,7 +959,7 @@ http_get(struct xfer *x, const char *url, const char *range, int nobody, struct 
 		}
 		if (cc == CURLE_OK) {
 			retry = *code >= 500 || *code == 429 || *code == 408;
-			snprintf(why, sizeof why, "HTTP %ld from %s", *code, url);
+			snprintf(why, sizeof why, "HTTP %ld from %s", *code, shown);
 		} else {
 			switch (cc) {
 			case CURLE_COULDNT_RESOLVE_HOST:
@@ -940,14 +978,15 @@ http_get(struct xfer *x, const char *url, const char *range, int nobody, struct 
 				retry = 0;
 			}
 			if (cc == CURLE_OPERATION_TIMEDOUT)
-				snprintf(why, sizeof why, "the transfer from %s stalled or timed out after "
-					 "%g s (%s)", url, r->timeout_s,
-					 errbuf[0] != '\0' ? errbuf : curl_easy_strerror(cc));
+				snprintf(why, sizeof why, x->stalled ?
+					 "the transfer from %s stalled: nothing arrived for %g s" :
+					 "the connection to %s timed out after %g s", shown,
+					 r->timeout_s);
 			else if (cc == CURLE_PARTIAL_FILE)
-				snprintf(why, sizeof why, "the transfer from %s ended early (%s)", url,
+				snprintf(why, sizeof why, "the transfer from %s ended early (%s)", shown,
 					 errbuf[0] != '\0' ? errbuf : curl_easy_strerror(cc));
 			else
-				snprintf(why, sizeof why, "%s failed: %s", url,
+				snprintf(why, sizeof why, "%s failed: %s", shown,
 					 errbuf[0] != '\0' ? errbuf : curl_easy_strerror(cc));
 		}
 		if (!retry || attempt >= attempts) {
@@ -955,7 +994,7 @@ http_get(struct xfer *x, const char *url, const char *range, int nobody, struct 
 			if (cc == CURLE_OK && *code == 404)
 				bmc_cause_set(cause, "%s: the server does not have it (HTTP 404); the "
 					      "cycle may not be posted yet, or be older than the "
-					      "server keeps.", url);
+					      "server keeps.", shown);
 			else if (retry)
 				bmc_cause_set(cause, "%s; gave up after %d attempt%s.", why, attempt,
 					      attempt == 1 ? "" : "s");
@@ -1228,9 +1267,10 @@ fetch_one(struct xfer *x, const struct bmc_fetch_cycle *c, int hour, int member,
 		rc = BMC_ECANCEL;
 	}
 	if (rc == BMC_OK) {
-		rc = bmc_fetch_check_grib(part, r, c, hour, cause);
+		rc = check_grib(part, "the download", r, c, hour, cause);
 		if (rc != BMC_OK)
-			bmc_cause_prefix(cause, "what %s sent is not usable: ", url);
+			bmc_cause_prefix(cause, "%.*s sent something unusable: ",
+					 (int)strcspn(url, "?"), url);
 	}
 	if (rc == BMC_OK && rename(part, path) != 0) {
 		bmc_cause_set(cause, "cannot rename %s to %s: %s.", part, path, strerror(errno));
@@ -1300,6 +1340,7 @@ bmc_fetch_run(const struct bmc_fetch_request *r, struct bmc_fetch_result *res, c
 				f->bytes = (double)st.st_size;
 				res->nfiles++;
 				x.p.event = BMC_FETCH_EV_PRESENT;
+				x.p.bytes = f->bytes;
 				if (r->progress != NULL)
 					r->progress(r->progress_arg, &x.p);
 				continue;
@@ -1309,8 +1350,10 @@ bmc_fetch_run(const struct bmc_fetch_request *r, struct bmc_fetch_result *res, c
 			if (r->progress != NULL)
 				r->progress(r->progress_arg, &x.p);
 			rc = fetch_one(&x, &r->cycle, h, m, dir, name, path, &f->bytes, cause);
-			if (rc != BMC_OK)
+			if (rc != BMC_OK) {
+				bmc_cause_prefix(cause, "%s: ", name);
 				return rc;
+			}
 			res->nfiles++;
 			x.p.event = BMC_FETCH_EV_DONE;
 			x.p.bytes = f->bytes;
