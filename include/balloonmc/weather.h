@@ -71,12 +71,21 @@ struct bmc_wind_pert_spec {
 	double height_m;
 };
 
-/* A per-thread workspace holding one member's perturbation table. */
+/* The spec of a mission's [uncertainty] wind keys; a wind_box of all zeros becomes the thesis's
+ * box around the launch: latitude +-2 degrees, longitude +-5 degrees (33-37 N, 122-132 E at Goheung). */
+void bmc_wind_pert_spec_from_mission(const struct bmc_mission *m, struct bmc_wind_pert_spec *spec);
+/* A per-thread workspace holding one member's perturbation table. paper: on gridded data the
+ * table holds the grid nodes inside the box and every level; on standard/uniform weather a
+ * synthetic 0.5-degree lattice over the box at the standard heights of the 26 levels 1000..10 hPa
+ * (calm air gives a zero perturbation). correlated: a lattice over the box (see wind_perturb.c).
+ * ensemble: fails with BMC_EINPUT unless the data hold several members. */
 int bmc_wind_pert_alloc(const bmc_weather *w, const struct bmc_wind_pert_spec *spec,
 			bmc_wind_pert **out, char **cause);
 /* Draws member's perturbation; it depends only on (seed, member). */
 int bmc_wind_pert_draw(bmc_wind_pert *p, uint64_t seed, uint64_t member);
-/* The weather member a draw picked (ensemble mode), else 0. */
+/* The weather member a draw picked (ensemble mode; an index 0..nmembers-1, the order of the
+ * data's perturbationNumber values), else 0. bmc_weather_sample uses it when pert is an
+ * ensemble draw, and cursor.member otherwise. */
 int bmc_wind_pert_member(const bmc_wind_pert *p);
 void bmc_wind_pert_free(bmc_wind_pert *p);
 

@@ -1,14 +1,186 @@
+/* balloonmc wind: probes the weather at one point (for people and for tests). */
 #include "config.h"
 
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
+#include "balloonmc/cause.h"
+#include "balloonmc/json_writer.h"
+#include "balloonmc/mission.h"
+#include "balloonmc/timeutil.h"
+#include "balloonmc/weather.h"
 #include "cli.h"
+
+#define MAX_W BMC_MISSION_MAX_FILES
+
+static void
+usage(void)
+{
+	fprintf(stderr, "usage: balloonmc wind -m MISSION | -w GRIB... --at LAT,LON,ALT_M[,TIME] "
+			"[--json] [--set section.key=value]...\n");
+}
+
+/* Parses LAT,LON,ALT_M[,TIME]; returns 0, or -1 after printing the error. */
+static int
+parse_at(const char *s, double *lat, double *lon, double *alt, char *time, size_t tlen)
+{
+	char buf[256], *f[4], *p;
+	int n = 0;
+
+	if (strlen(s) >= sizeof buf)
+		goto bad;
+	snprintf(buf, sizeof buf, "%s", s);
+	time[0] = '\0';
+	p = buf;
+	/* The time may itself hold no commas, so split on at most three. */
+	while (n < 4) {
+		f[n++] = p;
+		if (n == 4)
+			break;
+		if ((p = strchr(p, ',')) == NULL)
+			break;
+		*p++ = '\0';
+	}
+	if (n < 3 || bmc_cli_parse_double(f[0], lat) != 0 || bmc_cli_parse_double(f[1], lon) != 0 ||
+	    bmc_cli_parse_double(f[2], alt) != 0)
+		goto bad;
+	if (*lat < -90.0 || *lat > 90.0 || *lon < -360.0 || *lon > 360.0 || *alt < -2000.0 ||
+	    *alt > 200000.0) {
+		bmc_cli_error("wind", "--at %s is out of range: latitude -90..90, longitude -360..360, "
+				      "altitude -2000..200000 m.", s);
+		return -1;
+	}
+	if (n == 4)
+		snprintf(time, tlen, "%s", f[3]);
+	return 0;
+bad:
+	bmc_cli_error("wind", "--at takes LAT,LON,ALT_M[,TIME] (degrees, degrees, metres, ISO 8601 "
+			      "time with offset), not '%s'.", s);
+	return -1;
+}
 
 int
 bmc_cmd_wind(int argc, char **argv)
 {
-	(void)argc;
-	(void)argv;
-	bmc_cli_error("wind", "this command is not built yet.");
-	return 2;
+	struct bmc_cli_common c = { 0 };
+	static struct bmc_mission m;
+	const char *files[MAX_W], *at = NULL;
+	char tstr[128], tbuf[64], *cause = NULL;
+	int nfiles = 0, i, r, rc, tz = 0;
+	double lat, lon, alt, t, ground, land;
+	bmc_weather *w = NULL;
+	struct bmc_wx_extent e;
+	struct bmc_wx_cursor cur = { 0 };
+	struct bmc_wx x;
+
+	for (i = 1; i < argc; i++) {
+		r = bmc_cli_common_option(&c, argc, argv, &i);
+		if (r < 0)
+			return 2;
+		if (r > 0)
+			continue;
+		if (strcmp(argv[i], "-w") == 0 || strcmp(argv[i], "--weather") == 0) {
+			if (i + 1 >= argc || argv[i + 1][0] == '-') {
+				bmc_cli_error("wind", "%s needs one or more GRIB files.", argv[i]);
+				return 2;
+			}
+			while (i + 1 < argc && argv[i + 1][0] != '-') {
+				if (nfiles == MAX_W) {
+					bmc_cli_error("wind", "too many GRIB files (at most %d).", MAX_W);
+					return 2;
+				}
+				files[nfiles++] = argv[++i];
+			}
+		} else if (strcmp(argv[i], "--at") == 0) {
+			if ((at = bmc_cli_value("wind", argc, argv, &i)) == NULL)
+				return 2;
+		} else if (strncmp(argv[i], "--at=", 5) == 0) {
+			at = argv[i] + 5;
+		} else if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+			usage();
+			return 0;
+		} else {
+			bmc_cli_error("wind", "unknown option '%s'; the options are -m, -w, --at, --set "
+					      "and --json.", argv[i]);
+			return 2;
+		}
+	}
+	if (at == NULL) {
+		bmc_cli_error("wind", "--at LAT,LON,ALT_M[,TIME] is required.");
+		usage();
+		return 2;
+	}
+	if (parse_at(at, &lat, &lon, &alt, tstr, sizeof tstr) != 0)
+		return 2;
+	if (nfiles > 0) {
+		rc = bmc_weather_grib_alloc(files, nfiles, &w, &cause);
+	} else {
+		if ((rc = bmc_cli_load_mission(&c, &m)) != 0)
+			return rc;
+		rc = bmc_weather_from_mission(&m, &w, &cause);
+		tz = m.launch.tz_offset_s;
+	}
+	if (rc != BMC_OK) {
+		fprintf(stderr, "balloonmc wind: %s\n", cause ? cause : "cannot read the weather.");
+		free(cause);
+		return bmc_status_exit_code(rc) == 1 ? 2 : bmc_status_exit_code(rc);
+	}
+	bmc_weather_extent(w, &e);
+	if (tstr[0] != '\0') {
+		if (bmc_time_parse(tstr, &t, &tz, &cause) != BMC_OK) {
+			fprintf(stderr, "balloonmc wind: --at: %s\n", cause ? cause : "bad time.");
+			free(cause);
+			bmc_weather_free(w);
+			return 2;
+		}
+	} else if (nfiles > 0) {
+		t = e.time_min;
+	} else {
+		t = m.launch.time;
+	}
+	/* A probe point outside the data is bad input (exit 2), unlike a flight leaving it (1). */
+	if (bmc_weather_sample(w, NULL, &cur, lat, lon, alt, t, &x) != BMC_OK ||
+	    bmc_weather_ground(w, lat, lon, &ground, &land) != BMC_OK) {
+		bmc_weather_explain(w, lat, lon, alt, t, &cause);
+		fprintf(stderr, "balloonmc wind: %s\n", cause ? cause : "the point is outside the data.");
+		free(cause);
+		bmc_weather_free(w);
+		return 2;
+	}
+	bmc_time_format(t, tz, tbuf, sizeof tbuf);
+	if (c.json) {
+		struct bmc_json j;
+
+		bmc_json_init(&j, stdout, 1);
+		bmc_json_begin_object(&j, NULL);
+		bmc_json_number(&j, "lat", lat);
+		bmc_json_number(&j, "lon", lon);
+		bmc_json_number(&j, "alt_m", alt);
+		bmc_json_string(&j, "time", tbuf);
+		bmc_json_number(&j, "u_ms", x.u_ms);
+		bmc_json_number(&j, "v_ms", x.v_ms);
+		bmc_json_number(&j, "w_ms", x.w_ms);
+		bmc_json_number(&j, "temperature_k", x.temperature_k);
+		bmc_json_number(&j, "pressure_pa", x.pressure_pa);
+		bmc_json_number(&j, "density_kgm3", x.density_kgm3);
+		bmc_json_number(&j, "ground_m", ground);
+		bmc_json_number(&j, "land_fraction", land);
+		bmc_json_string(&j, "source", e.gridded ? "grib" : "model");
+		bmc_json_end_object(&j);
+		bmc_json_finish(&j);
+	} else {
+		printf("at %.4f N %.4f E, %.1f m, %s\n", lat, lon, alt, tbuf);
+		printf("  wind        u %8.3f m/s east, v %8.3f m/s north, w %8.4f m/s up\n", x.u_ms,
+		       x.v_ms, x.w_ms);
+		printf("  temperature %8.3f K\n", x.temperature_k);
+		printf("  pressure    %10.2f Pa\n", x.pressure_pa);
+		printf("  density     %10.6f kg/m3\n", x.density_kgm3);
+		if (land < 0.0)
+			printf("  ground      %8.1f m (no land mask in the data)\n", ground);
+		else
+			printf("  ground      %8.1f m, land fraction %.3f\n", ground, land);
+	}
+	bmc_weather_free(w);
+	return 0;
 }

@@ -53,9 +53,13 @@ bmc_grid_locate(const struct bmc_grid *g, double lat, double lon, int *j, int *i
 	*fy = y - (double)jj;
 	if (*fy > 1.0)
 		*fy = 1.0;
-	d = fmod(lon - g->lon0, 360.0);
-	if (d < -1e-9)
+	d = lon - g->lon0;
+	if (d < -720.0 || d > 720.0)
+		d = fmod(d, 360.0);
+	while (d < -1e-9)
 		d += 360.0;
+	while (d >= 360.0)
+		d -= 360.0;
 	if (d < 0.0)
 		d = 0.0;
 	if (d >= 360.0 - 1e-9 && !g->global_lon)
@@ -94,52 +98,53 @@ column(const struct bmc_grid *g, const float *blk, const float *ext, double z, i
        const float *du, const float *dv, double ground, struct stdz *sz, struct colv *o)
 {
 	const int n = g->nlev;
-	const float *zc = blk + BMC_GF_Z * n, *tc = blk + BMC_GF_T * n, *uc = blk + BMC_GF_U * n;
-	const float *vc = blk + BMC_GF_V * n, *wc = blk + BMC_GF_W * n;
+	const float *top = blk + (size_t)(n - 1) * BMC_GF_N, *l0, *l1;
 	int k = *kg;
 	double f, a;
 
-	if (z >= zc[n - 1]) {
+	if (z >= top[BMC_GF_Z]) {
 		/* Above the top: T and ln P follow the standard atmosphere's shape from the top
 		 * level; the wind is held at its top value. */
 		stdz_get(sz);
-		o->t = tc[n - 1] + (sz->t - ext[2]);
+		o->t = top[BMC_GF_T] + (sz->t - ext[2]);
 		o->lnp = g->lnp[n - 1] + (sz->lnp - ext[3]);
-		o->u = uc[n - 1] + (du ? du[n - 1] : 0.0f);
-		o->v = vc[n - 1] + (dv ? dv[n - 1] : 0.0f);
-		o->w = wc[n - 1];
+		o->u = top[BMC_GF_U] + (du ? du[n - 1] : 0.0f);
+		o->v = top[BMC_GF_V] + (dv ? dv[n - 1] : 0.0f);
+		o->w = top[BMC_GF_W];
 		*kg = n - 2;
 		return;
 	}
-	if (z < zc[0]) {
-		/* Below the lowest level: the same for T and P; the wind decreases linearly to 0
-		 * at the ground. */
+	if (z < blk[BMC_GF_Z] - 0.01) {
+		/* Below the lowest level (by more than the float rounding of its height): the same
+		 * for T and P; the wind decreases linearly to 0 at the ground. */
 		stdz_get(sz);
-		o->t = tc[0] + (sz->t - ext[0]);
+		o->t = blk[BMC_GF_T] + (sz->t - ext[0]);
 		o->lnp = g->lnp[0] + (sz->lnp - ext[1]);
-		a = zc[0] > ground ? (z - ground) / (zc[0] - ground) : 0.0;
+		a = blk[BMC_GF_Z] > ground ? (z - ground) / (blk[BMC_GF_Z] - ground) : 0.0;
 		if (a < 0.0)
 			a = 0.0;
-		o->u = a * (uc[0] + (du ? du[0] : 0.0f));
-		o->v = a * (vc[0] + (dv ? dv[0] : 0.0f));
-		o->w = a * wc[0];
+		o->u = a * (blk[BMC_GF_U] + (du ? du[0] : 0.0f));
+		o->v = a * (blk[BMC_GF_V] + (dv ? dv[0] : 0.0f));
+		o->w = a * blk[BMC_GF_W];
 		*kg = 0;
 		return;
 	}
-	/* The largest k with zc[k] <= z, at most n - 2: unique, whatever the guess. */
+	/* The largest k with z_k <= z, at most n - 2: unique, whatever the guess. */
 	if (k < 0 || k > n - 2)
 		k = 0;
-	while (k > 0 && zc[k] > z)
+	while (k > 0 && BMC_GF(blk, BMC_GF_Z, k) > z)
 		k--;
-	while (k < n - 2 && zc[k + 1] <= z)
+	while (k < n - 2 && BMC_GF(blk, BMC_GF_Z, k + 1) <= z)
 		k++;
 	*kg = k;
-	f = (z - zc[k]) / (zc[k + 1] - zc[k]);
+	l0 = blk + (size_t)k * BMC_GF_N;
+	l1 = l0 + BMC_GF_N;
+	f = (z - l0[BMC_GF_Z]) / (l1[BMC_GF_Z] - l0[BMC_GF_Z]);
 	o->lnp = g->lnp[k] + f * (g->lnp[k + 1] - g->lnp[k]);
-	o->t = tc[k] + f * (tc[k + 1] - tc[k]);
-	o->u = uc[k] + f * (uc[k + 1] - uc[k]);
-	o->v = vc[k] + f * (vc[k + 1] - vc[k]);
-	o->w = wc[k] + f * (wc[k + 1] - wc[k]);
+	o->t = l0[BMC_GF_T] + f * (l1[BMC_GF_T] - l0[BMC_GF_T]);
+	o->u = l0[BMC_GF_U] + f * (l1[BMC_GF_U] - l0[BMC_GF_U]);
+	o->v = l0[BMC_GF_V] + f * (l1[BMC_GF_V] - l0[BMC_GF_V]);
+	o->w = l0[BMC_GF_W] + f * (l1[BMC_GF_W] - l0[BMC_GF_W]);
 	if (du != NULL) {
 		o->u += du[k] + f * (du[k + 1] - du[k]);
 		o->v += dv[k] + f * (dv[k + 1] - dv[k]);

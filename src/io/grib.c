@@ -302,7 +302,12 @@ read_file(struct loader *L, int fi, char **cause)
 	for (;;) {
 		h = codes_handle_new_from_file(ctx, f, PRODUCT_GRIB, &err);
 		if (h == NULL) {
-			if (err != 0) {
+			if (err != 0 && msgno == 0) {
+				bmc_cause_set(cause, "%s is corrupt or not a GRIB file (eccodes: %s); "
+					      "the weather files must be GRIB (edition 1 or 2).", file,
+					      codes_get_error_message(err));
+				rc = BMC_EINPUT;
+			} else if (err != 0) {
 				bmc_cause_set(cause, "%s is truncated or corrupt after %d GRIB message%s "
 					      "(eccodes: %s); a GRIB file must hold whole messages.",
 					      file, msgno, msgno == 1 ? "" : "s",
@@ -557,7 +562,7 @@ assemble(struct loader *L, struct bmc_grid **out, char **cause)
 
 						if (f == BMC_GF_Z)
 							v = bmc_atm_geometric(v);
-						blk[f * nlev + k] = (float)v;
+						BMC_GF(blk, f, k) = (float)v;
 					}
 				}
 	/* w: omega (Pa/s) to m/s with the hydrostatic relation w = -omega R T / (p g0). */
@@ -572,19 +577,18 @@ assemble(struct loader *L, struct bmc_grid **out, char **cause)
 			im = (int)((c / nnode) % (size_t)nmem);
 			ri = slot[(((size_t)it * nmem + im) * nlev + k) * BMC_GF_N + BMC_GF_W];
 			if (ri >= 0 && L->recs[ri].field == RF_W)
-				blk[BMC_GF_W * nlev + k] = (float)(-(double)blk[BMC_GF_W * nlev + k] *
-								   BMC_R_AIR *
-								   blk[BMC_GF_T * nlev + k] /
+				BMC_GF(blk, BMC_GF_W, k) = (float)(-(double)BMC_GF(blk, BMC_GF_W, k) *
+								   BMC_R_AIR * BMC_GF(blk, BMC_GF_T, k) /
 								   (lev[k] * BMC_G0));
 		}
-		bmc_atm_standard(blk[BMC_GF_Z * nlev], &a);
+		bmc_atm_standard(BMC_GF(blk, BMC_GF_Z, 0), &a);
 		g->ext[c * 4 + 0] = (float)a.temperature_k;
 		g->ext[c * 4 + 1] = (float)log(a.pressure_pa);
-		bmc_atm_standard(blk[BMC_GF_Z * nlev + nlev - 1], &a);
+		bmc_atm_standard(BMC_GF(blk, BMC_GF_Z, nlev - 1), &a);
 		g->ext[c * 4 + 2] = (float)a.temperature_k;
 		g->ext[c * 4 + 3] = (float)log(a.pressure_pa);
 		for (k = 1; k < nlev; k++) {
-			if (!(blk[BMC_GF_Z * nlev + k] > blk[BMC_GF_Z * nlev + k - 1])) {
+			if (!(BMC_GF(blk, BMC_GF_Z, k) > BMC_GF(blk, BMC_GF_Z, k - 1))) {
 				level_text(lev[k], lev_s, sizeof lev_s);
 				bmc_cause_set(cause, "%s: the geopotential height at %s is not above the "
 					      "level below it at some grid point; the data are "

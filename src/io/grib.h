@@ -8,8 +8,10 @@
 
 #include "balloonmc/weather.h"
 
-/* Per node, per valid time and member, a block of BMC_GF_N * nlev floats: z[nlev], t[nlev], ... */
+/* Per node, per valid time and member, a block of nlev records of BMC_GF_N floats (z, t, u, v, w
+ * of one level side by side: the two levels around a height share a cache line or two). */
 enum bmc_grid_field { BMC_GF_Z, BMC_GF_T, BMC_GF_U, BMC_GF_V, BMC_GF_W, BMC_GF_N };
+#define BMC_GF(blk, f, k) ((blk)[(size_t)(k) * BMC_GF_N + (f)])
 
 /* A regular lat/lon grid decoded into floats, rows south to north, columns west to east,
  * levels from the highest pressure (lowest height) up. */
@@ -22,7 +24,7 @@ struct bmc_grid {
 	double *lnp;             /* log(lev_pa) */
 	double *times;           /* ntime valid times (s since the epoch), increasing */
 	int *members;            /* nmem perturbation numbers, increasing */
-	float *col;              /* [time][member][lat][lon] blocks of BMC_GF_N * nlev floats */
+	float *col;              /* [time][member][lat][lon][level][field] */
 	/* Per [time][member][lat][lon]: the standard atmosphere at the lowest and the top level's
 	 * height, for the extensions: t_bot, lnp_bot, t_top, lnp_top. */
 	float *ext;
