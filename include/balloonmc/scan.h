@@ -52,7 +52,7 @@ struct bmc_scan {
 	double elapsed_s;
 };
 
-/* The number of launch times in [from, to] every step (from, from+step, ... <= to + 1 s), or -1. */
+/* The number of launch times in [from, to] every step (from, from+step, ... <= to), or -1. */
 int bmc_scan_count(double t_from, double t_to, double step_s);
 /* Runs the scan into out (freed with bmc_scan_clear). BMC_EINPUT for a bad range or zone set; a
  * launch time that cannot be flown fails its row with a reason, not the scan. */

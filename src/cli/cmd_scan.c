@@ -1,14 +1,454 @@
+/* balloonmc scan: the launch-window scan as a table, JSON or CSV. */
 #include "config.h"
 
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
+#include "balloonmc/atomic_file.h"
+#include "balloonmc/cause.h"
+#include "balloonmc/flight.h"
+#include "balloonmc/json_writer.h"
+#include "balloonmc/scan.h"
+#include "balloonmc/timeutil.h"
+#include "balloonmc/weather.h"
+#include "balloonmc/zones.h"
 #include "cli.h"
+
+static const char scan_usage[] =
+	"usage: balloonmc scan [-m MISSION] --from TIME --to TIME --every HOURS [-n N]\n"
+	"                      [--threads T] [--overflight-sample K] [--json] [--csv FILE]\n"
+	"                      [--set section.key=value]...\n";
+
+static const char *
+surface_name(int land)
+{
+	return land < 0 ? "unknown" : land ? "land" : "sea";
+}
+
+static void
+scan_progress(void *user, int done, int total)
+{
+	(void)user;
+	fprintf(stderr, "\rscan: %d/%d launch times", done, total);
+	if (done == total)
+		fputc('\n', stderr);
+	fflush(stderr);
+}
+
+/* Writes s as one CSV field, quoted when it holds a comma, a quote or a newline. */
+static void
+csv_field(FILE *f, const char *s)
+{
+	if (strpbrk(s, ",\"\n\r") == NULL) {
+		fputs(s, f);
+		return;
+	}
+	fputc('"', f);
+	for (; *s; s++) {
+		if (*s == '"')
+			fputc('"', f);
+		fputc(*s, f);
+	}
+	fputc('"', f);
+}
+
+static void
+csv_num(FILE *f, double v, int decimals)
+{
+	fputc(',', f);
+	if (isfinite(v))
+		fprintf(f, "%.*f", decimals, v);
+}
+
+static void
+write_csv(FILE *f, const struct bmc_scan *s, const bmc_zones *z, int tz)
+{
+	char buf[64], h[400];
+	int i, k;
+
+	fputs("launch_time,launch_time_s,pass,reason,landing_lat,landing_lon,landing_time_s,"
+	      "distance_km,bearing_deg,max_north_deg,max_south_deg,max_altitude_m,surface,"
+	      "land_fraction,members,failed", f);
+	for (k = 0; k < s->nzones; k++) {
+		static const char *const col[] = { "time_over_s", "det_landing", "det_overflight",
+						   "p_landing", "p_overflight" };
+		for (i = 0; i < 5; i++) {
+			snprintf(h, sizeof(h), "%s:%s", col[i], bmc_zones_name(z, k));
+			fputc(',', f);
+			csv_field(f, h);
+		}
+	}
+	fputc('\n', f);
+	for (i = 0; i < s->nrows; i++) {
+		const struct bmc_scan_row *r = &s->rows[i];
+
+		bmc_time_format(r->launch_time, tz, buf, sizeof(buf));
+		fprintf(f, "%s,%.0f,%d,", buf, r->launch_time, r->pass);
+		csv_field(f, r->reason);
+		csv_num(f, r->landing_lat, 6);
+		csv_num(f, r->landing_lon, 6);
+		csv_num(f, r->landing_time_s, 1);
+		csv_num(f, r->distance_km, 3);
+		csv_num(f, r->bearing_deg, 2);
+		csv_num(f, r->max_north_deg, 6);
+		csv_num(f, r->max_south_deg, 6);
+		csv_num(f, r->max_altitude_m, 1);
+		fprintf(f, ",%s", r->flew ? surface_name(r->land) : "");
+		csv_num(f, r->flew && r->land_fraction >= 0 ? r->land_fraction : NAN, 3);
+		fprintf(f, ",%d,%d", r->members, r->failed);
+		for (k = 0; k < s->nzones; k++) {
+			const struct bmc_zone_risk *q = &r->zone[k];
+
+			csv_num(f, r->flew ? q->det_time_s : NAN, 1);
+			if (r->flew)
+				fprintf(f, ",%d,%d", q->det_landing, q->det_overflight);
+			else
+				fputs(",,", f);
+			csv_num(f, q->p_landing, 6);
+			csv_num(f, q->p_overflight, 6);
+		}
+		fputc('\n', f);
+	}
+}
+
+static void
+write_json(const struct bmc_scan *s, const struct bmc_mission *m, const bmc_zones *z,
+	   const struct bmc_scan_spec *spec)
+{
+	struct bmc_json j;
+	char buf[64];
+	int i, k;
+
+	bmc_json_init(&j, stdout, 1);
+	bmc_json_begin_object(&j, NULL);
+	bmc_json_string(&j, "site", m->launch.site);
+	bmc_json_begin_object(&j, "launch");
+	bmc_json_number(&j, "lat", m->launch.latitude);
+	bmc_json_number(&j, "lon", m->launch.longitude);
+	bmc_json_end_object(&j);
+	bmc_time_format(spec->t_from, m->launch.tz_offset_s, buf, sizeof(buf));
+	bmc_json_string(&j, "from", buf);
+	bmc_time_format(spec->t_to, m->launch.tz_offset_s, buf, sizeof(buf));
+	bmc_json_string(&j, "to", buf);
+	bmc_json_number(&j, "every_h", spec->step_s / 3600.0);
+	bmc_json_int(&j, "members", spec->members);
+	bmc_json_number(&j, "threshold", m->zones.threshold);
+	bmc_json_int(&j, "passed", s->passed);
+	bmc_json_int(&j, "flown", s->flown);
+	if (s->warning[0])
+		bmc_json_string(&j, "warning", s->warning);
+	else
+		bmc_json_null(&j, "warning");
+	bmc_json_begin_array(&j, "zones");
+	for (k = 0; k < s->nzones; k++) {
+		bmc_json_begin_object(&j, NULL);
+		bmc_json_string(&j, "name", bmc_zones_name(z, k));
+		bmc_json_string(&j, "kind", bmc_zone_kind_name(bmc_zones_kind(z, k)));
+		bmc_json_string(&j, "file", bmc_zones_file(z, k));
+		bmc_json_end_object(&j);
+	}
+	bmc_json_end_array(&j);
+	bmc_json_begin_array(&j, "rows");
+	for (i = 0; i < s->nrows; i++) {
+		const struct bmc_scan_row *r = &s->rows[i];
+
+		bmc_json_begin_object(&j, NULL);
+		bmc_time_format(r->launch_time, m->launch.tz_offset_s, buf, sizeof(buf));
+		bmc_json_string(&j, "launch_time", buf);
+		bmc_json_number(&j, "launch_time_s", r->launch_time);
+		bmc_json_bool(&j, "pass", r->pass);
+		if (r->reason[0])
+			bmc_json_string(&j, "reason", r->reason);
+		else
+			bmc_json_null(&j, "reason");
+		bmc_json_bool(&j, "flew", r->flew);
+		bmc_json_string(&j, "end", bmc_flight_end_name(r->end));
+		if (r->flew) {
+			bmc_json_begin_object(&j, "landing");
+			bmc_json_number(&j, "lat", r->landing_lat);
+			bmc_json_number(&j, "lon", r->landing_lon);
+			bmc_json_number(&j, "time_s", r->landing_time_s);
+			bmc_json_end_object(&j);
+		} else {
+			bmc_json_null(&j, "landing");
+		}
+		bmc_json_number(&j, "distance_km", r->distance_km);
+		bmc_json_number(&j, "bearing_deg", r->bearing_deg);
+		bmc_json_number(&j, "max_north_deg", r->max_north_deg);
+		bmc_json_number(&j, "max_south_deg", r->max_south_deg);
+		bmc_json_number(&j, "max_altitude_m", r->max_altitude_m);
+		if (r->flew)
+			bmc_json_string(&j, "surface", surface_name(r->land));
+		else
+			bmc_json_null(&j, "surface");
+		bmc_json_number(&j, "land_fraction", r->flew && r->land_fraction >= 0 ? r->land_fraction
+										  : NAN);
+		bmc_json_int(&j, "members", r->members);
+		bmc_json_int(&j, "failed", r->failed);
+		bmc_json_begin_array(&j, "zones");
+		for (k = 0; k < s->nzones; k++) {
+			const struct bmc_zone_risk *q = &r->zone[k];
+
+			bmc_json_begin_object(&j, NULL);
+			bmc_json_string(&j, "name", bmc_zones_name(z, k));
+			bmc_json_number(&j, "time_over_s", r->flew ? q->det_time_s : NAN);
+			bmc_json_bool(&j, "det_landing", q->det_landing);
+			bmc_json_bool(&j, "det_overflight", q->det_overflight);
+			bmc_json_number(&j, "p_landing", q->p_landing);
+			bmc_json_number(&j, "p_overflight", q->p_overflight);
+			bmc_json_int(&j, "overflight_sample", q->overflight_sample);
+			bmc_json_end_object(&j);
+		}
+		bmc_json_end_array(&j);
+		bmc_json_end_object(&j);
+	}
+	bmc_json_end_array(&j);
+	bmc_json_number(&j, "elapsed_s", s->elapsed_s);
+	bmc_json_end_object(&j);
+	bmc_json_finish(&j);
+}
+
+static void
+write_text(const struct bmc_scan *s, const struct bmc_mission *m, const bmc_zones *z, int members)
+{
+	char buf[64];
+	int i, k;
+
+	printf("Launch-window scan from %s (%.4f N, %.4f E): %d launch times, %d pass",
+	       m->launch.site, m->launch.latitude, m->launch.longitude, s->nrows, s->passed);
+	if (members > 0)
+		printf(", %d members each", members);
+	printf(".\n\n");
+	printf("%-25s %9s %10s %8s %5s %6s %6s %-7s %s\n", "launch time", "land lat", "land lon",
+	       "dist km", "brg", "N deg", "S deg", "surface", "result");
+	for (i = 0; i < s->nrows; i++) {
+		const struct bmc_scan_row *r = &s->rows[i];
+
+		bmc_time_format(r->launch_time, m->launch.tz_offset_s, buf, sizeof(buf));
+		if (r->flew)
+			printf("%-25s %9.4f %10.4f %8.1f %5.0f %6.3f %6.3f %-7s ", buf, r->landing_lat,
+			       r->landing_lon, r->distance_km, r->bearing_deg, r->max_north_deg,
+			       r->max_south_deg, surface_name(r->land));
+		else
+			printf("%-25s %9s %10s %8s %5s %6s %6s %-7s ", buf, "-", "-", "-", "-", "-", "-",
+			       "-");
+		if (r->pass)
+			printf("PASS\n");
+		else
+			printf("FAIL: %s\n", r->reason);
+	}
+	if (s->nzones == 0)
+		return;
+	printf("\nZones (time over the zone in minutes on the deterministic track");
+	if (members > 0)
+		printf("; P(landing) and P(overflight) over the members");
+	printf("; threshold %.3f):\n", m->zones.threshold);
+	for (k = 0; k < s->nzones; k++)
+		printf("  Z%d  %-13s %s (%s)\n", k + 1, bmc_zone_kind_name(bmc_zones_kind(z, k)),
+		       bmc_zones_name(z, k), bmc_zones_file(z, k));
+	printf("%-25s", "launch time");
+	for (k = 0; k < s->nzones; k++)
+		printf(members > 0 ? " %8s%-3d %5s %5s" : " %8s%-3d", "Z", k + 1, "P(ld)", "P(of)");
+	printf("\n");
+	for (i = 0; i < s->nrows; i++) {
+		const struct bmc_scan_row *r = &s->rows[i];
+
+		bmc_time_format(r->launch_time, m->launch.tz_offset_s, buf, sizeof(buf));
+		printf("%-25s", buf);
+		for (k = 0; k < s->nzones; k++) {
+			const struct bmc_zone_risk *q = &r->zone[k];
+
+			if (r->flew)
+				printf(" %9.1fm%c", q->det_time_s / 60.0, q->det_landing ? '*' : ' ');
+			else
+				printf(" %10s%c", "-", ' ');
+			if (members > 0) {
+				if (isfinite(q->p_landing))
+					printf(" %5.3f", q->p_landing);
+				else
+					printf(" %5s", "-");
+				if (isfinite(q->p_overflight))
+					printf(" %5.3f", q->p_overflight);
+				else
+					printf(" %5s", "-");
+			}
+		}
+		printf("\n");
+	}
+	printf("(* the deterministic flight lands in the zone)\n");
+}
 
 int
 bmc_cmd_scan(int argc, char **argv)
 {
-	(void)argc;
-	(void)argv;
-	bmc_cli_error("scan", "this command is not built yet.");
-	return 2;
+	struct bmc_cli_common c;
+	struct bmc_mission *m = NULL;
+	struct bmc_scan_spec spec;
+	struct bmc_scan s;
+	bmc_weather *w = NULL;
+	bmc_zones *z = NULL;
+	bmc_afile *af = NULL;
+	const char *from = NULL, *to = NULL, *every = NULL, *csv = NULL, *v;
+	char *cause = NULL;
+	long members = 0, threads = 0, sample = -1;
+	double hours;
+	int i, r, rc, ex = 2, tz;
+
+	memset(&c, 0, sizeof(c));
+	memset(&s, 0, sizeof(s));
+	memset(&spec, 0, sizeof(spec));
+	for (i = 1; i < argc; i++) {
+		const char *a = argv[i];
+
+		r = bmc_cli_common_option(&c, argc, argv, &i);
+		if (r < 0)
+			return 2;
+		if (r > 0)
+			continue;
+		if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+			fputs(scan_usage, stdout);
+			return 0;
+		}
+		if (strcmp(a, "--from") == 0 || strcmp(a, "--to") == 0 || strcmp(a, "--every") == 0 ||
+		    strcmp(a, "--csv") == 0 || strcmp(a, "-n") == 0 || strcmp(a, "--members") == 0 ||
+		    strcmp(a, "--threads") == 0 || strcmp(a, "--overflight-sample") == 0) {
+			if ((v = bmc_cli_value("scan", argc, argv, &i)) == NULL)
+				return 2;
+			if (strcmp(a, "--from") == 0)
+				from = v;
+			else if (strcmp(a, "--to") == 0)
+				to = v;
+			else if (strcmp(a, "--every") == 0)
+				every = v;
+			else if (strcmp(a, "--csv") == 0)
+				csv = v;
+			else if (strcmp(a, "--threads") == 0) {
+				if (bmc_cli_parse_int(v, &threads) != 0 || threads < 0 || threads > 1024) {
+					bmc_cli_error("scan", "--threads must be a whole number from 0 (all "
+						      "cores) to 1024, not '%s'.", v);
+					return 2;
+				}
+			} else if (strcmp(a, "--overflight-sample") == 0) {
+				if (bmc_cli_parse_int(v, &sample) != 0 || sample < 0 || sample > 1000000) {
+					bmc_cli_error("scan", "--overflight-sample must be a whole number from "
+						      "0 to 1000000, not '%s'.", v);
+					return 2;
+				}
+			} else if (bmc_cli_parse_int(v, &members) != 0 || members < 0 ||
+				   members > 1000000) {
+				bmc_cli_error("scan", "-n must be a whole number of members from 0 to "
+					      "1000000, not '%s'.", v);
+				return 2;
+			}
+			continue;
+		}
+		bmc_cli_error("scan", "unknown option '%s'.", a);
+		fputs(scan_usage, stderr);
+		return 2;
+	}
+	if (from == NULL || to == NULL || every == NULL) {
+		bmc_cli_error("scan", "--from, --to and --every are required (e.g. --from "
+			      "2015-06-30T06:00+09:00 --to 2015-07-02T06:00+09:00 --every 6).");
+		fputs(scan_usage, stderr);
+		return 2;
+	}
+	if (bmc_cli_parse_double(every, &hours) != 0 || !(hours > 0) || hours > 8760) {
+		bmc_cli_error("scan", "--every must be a positive number of hours (at most 8760), not "
+			      "'%s'.", every);
+		return 2;
+	}
+	if (bmc_time_parse(from, &spec.t_from, &tz, &cause) != BMC_OK) {
+		bmc_cli_error("scan", "--from: %s", cause ? cause : "not a time.");
+		bmc_cause_free(&cause);
+		return 2;
+	}
+	if (bmc_time_parse(to, &spec.t_to, &tz, &cause) != BMC_OK) {
+		bmc_cli_error("scan", "--to: %s", cause ? cause : "not a time.");
+		bmc_cause_free(&cause);
+		return 2;
+	}
+	spec.step_s = hours * 3600.0;
+	if (c.json && csv != NULL && strcmp(csv, "-") == 0) {
+		bmc_cli_error("scan", "--csv - and --json both write to stdout; give --csv a file name.");
+		return 2;
+	}
+	if (spec.t_to < spec.t_from) {
+		bmc_cli_error("scan", "--to (%s) is earlier than --from (%s).", to, from);
+		return 2;
+	}
+	if (bmc_scan_count(spec.t_from, spec.t_to, spec.step_s) < 0) {
+		bmc_cli_error("scan", "the scan from %s to %s every %g h has more than %d launch times; "
+			      "use a larger --every.", from, to, hours, BMC_SCAN_MAX_ROWS);
+		return 2;
+	}
+
+	m = malloc(sizeof(*m));
+	if (m == NULL) {
+		bmc_cli_error("scan", "out of memory.");
+		return 1;
+	}
+	if (bmc_cli_load_mission(&c, m) != 0)
+		goto out;
+	rc = bmc_weather_from_mission(m, &w, &cause);
+	if (rc == BMC_OK)
+		rc = bmc_zones_from_mission(m, &z, &cause);
+	if (rc != BMC_OK) {
+		bmc_cli_error("scan", "%s", cause ? cause : "cannot read the weather or the zones.");
+		ex = bmc_status_exit_code(rc);
+		goto out;
+	}
+	if (csv != NULL && bmc_afile_open(csv, &af, &cause) != BMC_OK) {
+		bmc_cli_error("scan", "%s", cause ? cause : "cannot write the CSV file.");
+		ex = 2;
+		goto out;
+	}
+
+	bmc_cli_catch_signals();
+	spec.mission = m;
+	spec.weather = w;
+	spec.zones = z;
+	spec.members = (int)members;
+	spec.overflight_sample = (int)sample;
+	spec.threads = (int)threads;
+	spec.cancel = &bmc_cli_interrupted;
+	if (bmc_cli_stderr_is_tty() && !c.json)
+		spec.progress = scan_progress;
+	rc = bmc_scan_run(&spec, &s, &cause);
+	if (rc != BMC_OK) {
+		bmc_cli_error("scan", "%s", cause ? cause : "the scan failed.");
+		ex = bmc_status_exit_code(rc);
+		goto out;
+	}
+	if (s.warning[0])
+		fprintf(stderr, "balloonmc scan: warning: %s\n", s.warning);
+	if (af != NULL) {
+		write_csv(bmc_afile_stream(af), &s, z, m->launch.tz_offset_s);
+		rc = bmc_afile_commit(af, &cause);
+		af = NULL;
+		if (rc != BMC_OK) {
+			bmc_cli_error("scan", "%s", cause ? cause : "cannot write the CSV file.");
+			ex = bmc_status_exit_code(rc);
+			goto out;
+		}
+	}
+	if (c.json)
+		write_json(&s, m, z, &spec);
+	else if (csv == NULL || strcmp(csv, "-") != 0)
+		write_text(&s, m, z, spec.members);
+	if (s.flown == 0) {
+		bmc_cli_error("scan", "no launch time could be flown; see the reasons in the table.");
+		ex = 1;
+	} else {
+		ex = 0;
+	}
+out:
+	bmc_afile_abort(af);
+	bmc_cause_free(&cause);
+	bmc_scan_clear(&s);
+	bmc_zones_free(z);
+	bmc_weather_free(w);
+	free(m);
+	return ex;
 }

@@ -1,0 +1,354 @@
+/* The launch-window scan: one deterministic flight (and an optional small ensemble) per launch time. */
+#include "config.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "balloonmc/cause.h"
+#include "balloonmc/constants.h"
+#include "balloonmc/envelope.h"
+#include "balloonmc/flight.h"
+#include "balloonmc/geo.h"
+#include "balloonmc/scan.h"
+#include "balloonmc/timeutil.h"
+
+int
+bmc_scan_count(double t_from, double t_to, double step_s)
+{
+	double n;
+
+	if (!isfinite(t_from) || !isfinite(t_to) || !isfinite(step_s) || step_s <= 0 || t_to < t_from)
+		return -1;
+	n = floor((t_to - t_from) / step_s + 1e-9) + 1;
+	if (n > BMC_SCAN_MAX_ROWS)
+		return -1;
+	return (int)n;
+}
+
+void
+bmc_scan_clear(struct bmc_scan *s)
+{
+	if (s == NULL)
+		return;
+	free(s->rows);
+	free(s->pool);
+	memset(s, 0, sizeof(*s));
+}
+
+/* Appends "; " and a formatted sentence to a row's reason. */
+static void __attribute__((format(printf, 2, 3)))
+add_reason(struct bmc_scan_row *row, const char *fmt, ...)
+{
+	size_t len = strlen(row->reason);
+	va_list ap;
+
+	if (len > 0 && len + 2 < sizeof(row->reason)) {
+		memcpy(row->reason + len, "; ", 3);
+		len += 2;
+	}
+	va_start(ap, fmt);
+	vsnprintf(row->reason + len, sizeof(row->reason) - len, fmt, ap);
+	va_end(ap);
+	row->pass = 0;
+}
+
+/* The envelope the mission's balloon needs (the same for every launch time). */
+static int
+design_envelope(const struct bmc_mission *m, struct bmc_envelope *env, char **cause)
+{
+	struct bmc_envelope_spec es;
+
+	es.payload_mass_kg = m->balloon.payload_mass_kg;
+	es.film_thickness_m = m->balloon.film_thickness_m;
+	es.film_density_kgm3 = m->balloon.film_density_kgm3;
+	es.target_altitude_m = m->balloon.target_altitude_m;
+	es.free_lift = m->balloon.free_lift;
+	es.gas_constant = m->balloon.gas == BMC_GAS_HYDROGEN ? BMC_R_HYDROGEN : BMC_R_HELIUM;
+	return bmc_envelope_design(&es, env, cause);
+}
+
+/* Landing, distance, excursion and surface of a landed deterministic flight. */
+static void
+fill_landing(const struct bmc_mission *m, const bmc_weather *w, const struct bmc_flight_result *res,
+	     const bmc_track *track, struct bmc_scan_row *row)
+{
+	double dist, brg, ground, lf = -1;
+	int k, n = bmc_track_len(track);
+
+	row->flew = 1;
+	row->landing_lat = res->landing_lat;
+	row->landing_lon = res->landing_lon;
+	row->landing_time_s = res->landing_time_s;
+	row->max_altitude_m = res->max_altitude_m;
+	bmc_geo_inverse(m->launch.latitude, m->launch.longitude, res->landing_lat, res->landing_lon,
+			&dist, &brg);
+	row->distance_km = dist / 1000.0;
+	row->bearing_deg = brg;
+	row->max_north_deg = fmax(0.0, res->landing_lat - m->launch.latitude);
+	row->max_south_deg = fmax(0.0, m->launch.latitude - res->landing_lat);
+	for (k = 0; k < n; k++) {
+		double dl = bmc_track_at(track, k)->lat - m->launch.latitude;
+
+		row->max_north_deg = fmax(row->max_north_deg, dl);
+		row->max_south_deg = fmax(row->max_south_deg, -dl);
+	}
+	if (bmc_weather_ground(w, res->landing_lat, res->landing_lon, &ground, &lf) != BMC_OK)
+		lf = -1;
+	row->land_fraction = lf;
+	row->land = lf < 0 ? -1 : lf >= 0.5;
+}
+
+/* Pass/fail of a flown row from its zones and the mission's threshold. */
+static void
+judge_zones(const struct bmc_scan_spec *spec, struct bmc_scan_row *row, int nz)
+{
+	double thr = spec->mission->zones.threshold;
+	int i;
+
+	for (i = 0; i < nz; i++) {
+		const struct bmc_zone_risk *q = &row->zone[i];
+		const char *name = bmc_zones_name(spec->zones, i);
+		int kind = bmc_zones_kind(spec->zones, i);
+
+		if (kind == BMC_ZONE_NO_LANDING) {
+			if (q->det_landing)
+				add_reason(row, "lands in no-landing zone \"%s\"", name);
+			if (q->landed > 0 && q->p_landing > thr)
+				add_reason(row, "landing probability %.3f in no-landing zone \"%s\" is above "
+					   "the threshold %.3f", q->p_landing, name, thr);
+		} else {
+			if (q->det_overflight)
+				add_reason(row, "flies over no-overflight zone \"%s\" (%.0f s)", name,
+					   q->det_time_s);
+			if (q->overflight_sample > 0 && q->p_overflight > thr)
+				add_reason(row, "overflight probability %.3f of no-overflight zone \"%s\" is "
+					   "above the threshold %.3f", q->p_overflight, name, thr);
+		}
+	}
+}
+
+/* Checks that a launch time is inside the weather's valid times; fills the row otherwise. */
+static int
+check_time(const bmc_weather *w, const struct bmc_mission *m, double t, struct bmc_scan_row *row)
+{
+	struct bmc_wx_extent e;
+	char a[40], b[40], c[40];
+	char *cause = NULL;
+
+	bmc_weather_extent(w, &e);
+	if (!e.gridded)
+		return 0;
+	if (e.ntimes > 1 && (t < e.time_min || t > e.time_max)) {
+		bmc_time_format(t, m->launch.tz_offset_s, a, sizeof(a));
+		bmc_time_format(e.time_min, m->launch.tz_offset_s, b, sizeof(b));
+		bmc_time_format(e.time_max, m->launch.tz_offset_s, c, sizeof(c));
+		add_reason(row, "launch time %s is outside the weather's valid times %s to %s", a, b, c);
+		return -1;
+	}
+	if (bmc_weather_check_launch(w, m->launch.latitude, m->launch.longitude,
+				     e.ntimes > 1 ? t : e.time_min, &cause) != BMC_OK) {
+		add_reason(row, "%s", cause ? cause : "the launch is outside the weather data");
+		bmc_cause_free(&cause);
+		return -1;
+	}
+	return 0;
+}
+
+/* One launch time: the deterministic flight with its track, then the ensemble and zone risk. */
+static int
+scan_row(const struct bmc_scan_spec *spec, struct bmc_mission *mm, const struct bmc_envelope *env,
+	 bmc_flight_ws *ws, bmc_track *track, struct bmc_member_result *mres,
+	 struct bmc_scan_row *row, char **cause)
+{
+	const struct bmc_mission *m = spec->mission;
+	int nz = bmc_zones_count(spec->zones), rc, sample;
+	struct bmc_flight_setup setup;
+	struct bmc_flight_result res;
+	struct bmc_member mem;
+	char *fcause = NULL;
+
+	row->pass = 1;
+	row->land = -1;
+	row->land_fraction = -1;
+	row->end = BMC_END_LANDED;
+	row->landing_lat = row->landing_lon = row->landing_time_s = NAN;
+	row->distance_km = row->bearing_deg = NAN;
+	row->max_north_deg = row->max_south_deg = row->max_altitude_m = NAN;
+	for (int i = 0; i < nz; i++) {
+		memset(&row->zone[i], 0, sizeof(row->zone[i]));
+		row->zone[i].p_landing = row->zone[i].p_overflight = NAN;
+	}
+
+	*mm = *m;
+	mm->launch.time = row->launch_time;
+	if (mm->flight.termination == BMC_TERM_TIME)
+		mm->flight.termination_time += row->launch_time - m->launch.time;
+	if (check_time(spec->weather, mm, row->launch_time, row) != 0) {
+		row->end = BMC_END_LEFT_DATA;
+		return BMC_OK;
+	}
+
+	setup.mission = mm;
+	setup.envelope = env;
+	setup.weather = spec->weather;
+	setup.rtol_scale = 1.0;
+	setup.cancel = spec->cancel;
+	bmc_member_nominal(mm, &mem);
+	bmc_track_clear(track);
+	memset(&res, 0, sizeof(res));
+	rc = bmc_flight_run(&setup, &mem, NULL, ws, &res, track, &fcause);
+	if (rc == BMC_ECANCEL || res.end == BMC_END_CANCELLED) {
+		bmc_cause_free(&fcause);
+		bmc_cause_set(cause, "the scan was cancelled.");
+		return BMC_ECANCEL;
+	}
+	if (rc != BMC_OK || res.end != BMC_END_LANDED) {
+		row->end = res.end == BMC_END_LANDED ? BMC_END_NUMERIC : res.end;
+		add_reason(row, "the flight failed (%s): %s", bmc_flight_end_name(row->end),
+			   fcause ? fcause : "no reason given");
+		bmc_cause_free(&fcause);
+		return BMC_OK;
+	}
+	bmc_cause_free(&fcause);
+	fill_landing(mm, spec->weather, &res, track, row);
+
+	if (spec->members > 0) {
+		struct bmc_ensemble_spec es;
+		int failed = 0;
+
+		bmc_ensemble_spec_from_mission(mm, &es);
+		es.setup = setup;
+		es.members = spec->members;
+		es.threads = spec->threads;
+		es.progress = NULL;
+		es.progress_user = NULL;
+		es.have_det = 1;
+		es.det_lat = row->landing_lat;
+		es.det_lon = row->landing_lon;
+		rc = bmc_ensemble_run(&es, mres, &failed, &fcause);
+		if (rc == BMC_ECANCEL) {
+			bmc_cause_free(&fcause);
+			bmc_cause_set(cause, "the scan was cancelled.");
+			return BMC_ECANCEL;
+		}
+		if (rc != BMC_OK) {
+			add_reason(row, "the ensemble failed: %s", fcause ? fcause : "no reason given");
+			bmc_cause_free(&fcause);
+		} else {
+			bmc_cause_free(&fcause); /* about a failed member: counted in row->failed */
+			row->members = spec->members;
+			row->failed = failed;
+			bmc_zones_risk(spec->zones, mres, spec->members, row->landing_lat,
+				       row->landing_lon, track, row->zone);
+			sample = spec->overflight_sample < 0 ? (spec->members < 100 ? spec->members : 100)
+							     : spec->overflight_sample;
+			rc = bmc_zones_overflight(spec->zones, &es, sample, row->zone, &fcause);
+			if (rc == BMC_ECANCEL) {
+				bmc_cause_free(&fcause);
+				bmc_cause_set(cause, "the scan was cancelled.");
+				return BMC_ECANCEL;
+			}
+			if (rc != BMC_OK)
+				add_reason(row, "the overflight estimate failed: %s",
+					   fcause ? fcause : "no reason given");
+			bmc_cause_free(&fcause);
+		}
+	} else {
+		bmc_zones_risk(spec->zones, NULL, 0, row->landing_lat, row->landing_lon, track, row->zone);
+	}
+	judge_zones(spec, row, nz);
+	return BMC_OK;
+}
+
+int
+bmc_scan_run(const struct bmc_scan_spec *spec, struct bmc_scan *out, char **cause)
+{
+	const struct bmc_mission *m = spec->mission;
+	struct bmc_envelope env;
+	struct bmc_mission *mm = NULL;
+	struct bmc_member_result *mres = NULL;
+	bmc_flight_ws *ws = NULL;
+	bmc_track *track = NULL;
+	struct timespec t0, t1;
+	const char *warn;
+	int n, nz, i, rc;
+
+	memset(out, 0, sizeof(*out));
+	clock_gettime(CLOCK_MONOTONIC, &t0);
+	n = bmc_scan_count(spec->t_from, spec->t_to, spec->step_s);
+	if (n < 0) {
+		if (!(spec->step_s > 0))
+			bmc_cause_set(cause, "the scan step must be a positive number of hours.");
+		else if (spec->t_to < spec->t_from)
+			bmc_cause_set(cause, "the scan ends before it starts: --to must not be earlier "
+				      "than --from.");
+		else
+			bmc_cause_set(cause, "the scan has more than %d launch times; use a larger step "
+				      "or a shorter range.", BMC_SCAN_MAX_ROWS);
+		return BMC_EINPUT;
+	}
+	if (spec->members < 0) {
+		bmc_cause_set(cause, "the scan's ensemble size must be 0 or more, not %d.", spec->members);
+		return BMC_EINPUT;
+	}
+	rc = design_envelope(m, &env, cause);
+	if (rc != BMC_OK) {
+		bmc_cause_prefix(cause, "the scan cannot design the envelope: ");
+		return rc;
+	}
+	nz = bmc_zones_count(spec->zones);
+	out->rows = calloc(n, sizeof(struct bmc_scan_row));
+	out->pool = nz > 0 ? calloc((size_t)n * nz, sizeof(struct bmc_zone_risk)) : NULL;
+	mm = malloc(sizeof(*mm));
+	mres = spec->members > 0 ? calloc(spec->members, sizeof(*mres)) : NULL;
+	ws = bmc_flight_ws_alloc();
+	track = bmc_track_alloc();
+	if (out->rows == NULL || (nz > 0 && out->pool == NULL) || mm == NULL ||
+	    (spec->members > 0 && mres == NULL) || ws == NULL || track == NULL) {
+		bmc_cause_set(cause, "out of memory for a scan of %d launch times.", n);
+		rc = BMC_ENOMEM;
+		goto out;
+	}
+	out->nrows = n;
+	out->nzones = nz;
+	warn = bmc_weather_warning(spec->weather, spec->t_from,
+				   spec->t_to + m->flight.max_duration_s, m->weather.max_time_gap_h);
+	if (warn != NULL)
+		snprintf(out->warning, sizeof(out->warning), "%s", warn);
+	for (i = 0; i < n; i++) {
+		struct bmc_scan_row *row = &out->rows[i];
+
+		if (spec->cancel != NULL && *spec->cancel) {
+			bmc_cause_set(cause, "the scan was cancelled.");
+			out->nrows = i;
+			rc = BMC_ECANCEL;
+			goto out;
+		}
+		row->launch_time = spec->t_from + i * spec->step_s;
+		row->zone = nz > 0 ? out->pool + (size_t)i * nz : NULL;
+		rc = scan_row(spec, mm, &env, ws, track, mres, row, cause);
+		if (rc != BMC_OK) {
+			out->nrows = i;
+			goto out;
+		}
+		out->passed += row->pass;
+		out->flown += row->flew;
+		if (spec->progress != NULL)
+			spec->progress(spec->progress_user, i + 1, n);
+	}
+	rc = BMC_OK;
+out:
+	clock_gettime(CLOCK_MONOTONIC, &t1);
+	out->elapsed_s = (t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
+	if (rc != BMC_OK && rc != BMC_ECANCEL)
+		bmc_scan_clear(out);
+	bmc_track_free(track);
+	bmc_flight_ws_free(ws);
+	free(mres);
+	free(mm);
+	return rc;
+}

@@ -380,6 +380,74 @@ add_feature(bmc_zones *z, json_object *feat, int idx, const char *path, int kind
 	return add_geometry(z, jg, name, path, kind, where, cause);
 }
 
+/* Reads a whole JSON file, with the line of a syntax error in the cause. */
+static int
+parse_json(FILE *fp, const char *path, json_object **out, char **cause)
+{
+	json_tokener *tok;
+	enum json_tokener_error jerr;
+	char *buf = NULL;
+	size_t len = 0, cap = 0, n, off, k;
+	int line = 1;
+
+	*out = NULL;
+	for (;;) {
+		if (len + 65536 > cap) {
+			char *b = realloc(buf, cap + 65536 + 1);
+
+			if (b == NULL) {
+				free(buf);
+				bmc_cause_set(cause, "%s: out of memory reading the zone file.", path);
+				return BMC_ENOMEM;
+			}
+			buf = b;
+			cap += 65536;
+		}
+		n = fread(buf + len, 1, cap - len, fp);
+		len += n;
+		if (n == 0)
+			break;
+	}
+	if (ferror(fp)) {
+		free(buf);
+		bmc_cause_set(cause, "%s: cannot read the zone file.", path);
+		return BMC_EINPUT;
+	}
+	tok = json_tokener_new();
+	if (tok == NULL) {
+		free(buf);
+		bmc_cause_set(cause, "%s: out of memory reading the zone file.", path);
+		return BMC_ENOMEM;
+	}
+	*out = json_tokener_parse_ex(tok, buf, (int)len);
+	jerr = json_tokener_get_error(tok);
+	off = json_tokener_get_parse_end(tok);
+	if (*out != NULL && jerr == json_tokener_success) {
+		/* Only white space may follow the value. */
+		for (k = off; k < len && strchr(" \t\r\n", buf[k]) != NULL; k++)
+			;
+		if (k < len) {
+			json_object_put(*out);
+			*out = NULL;
+			off = k;
+			jerr = json_tokener_error_parse_unexpected;
+		}
+	}
+	for (k = 0; k < off && k < len; k++)
+		line += buf[k] == '\n';
+	if (*out == NULL) {
+		if (jerr == json_tokener_continue || jerr == json_tokener_success)
+			bmc_cause_set(cause, "%s: not a JSON file: it ends inside a value (line %d); zone "
+				      "files must be GeoJSON.", path, line);
+		else
+			bmc_cause_set(cause, "%s: not a JSON file: %s at line %d; zone files must be "
+				      "GeoJSON.", path, json_tokener_error_desc(jerr), line);
+	}
+	json_tokener_free(tok);
+	free(buf);
+	return *out != NULL ? BMC_OK : BMC_EINPUT;
+}
+
 int
 bmc_zones_read(bmc_zones *z, const char *path, int kind, char **cause)
 {
@@ -397,20 +465,10 @@ bmc_zones_read(bmc_zones *z, const char *path, int kind, char **cause)
 		bmc_cause_set(cause, "%s: cannot open the zone file: %s.", path, strerror(errno));
 		return BMC_EINPUT;
 	}
+	rc = parse_json(fp, path, &root, cause);
 	fclose(fp);
-	root = json_object_from_file(path);
-	if (root == NULL) {
-		const char *err = json_util_get_last_err();
-		char msg[300];
-		size_t k;
-
-		snprintf(msg, sizeof(msg), "%s", err ? err : "parse error");
-		k = strlen(msg);
-		while (k > 0 && (msg[k - 1] == '\n' || msg[k - 1] == '.'))
-			msg[--k] = '\0';
-		bmc_cause_set(cause, "%s: not a JSON file (%s); zone files must be GeoJSON.", path, msg);
-		return BMC_EINPUT;
-	}
+	if (rc != BMC_OK)
+		return rc;
 	if (!json_object_is_type(root, json_type_object) || !json_object_object_get_ex(root, "type", &jt) ||
 	    !json_object_is_type(jt, json_type_string)) {
 		bmc_cause_set(cause, "%s: not GeoJSON: the top level must be an object with a \"type\" "
@@ -871,14 +929,17 @@ bmc_zones_overflight(const bmc_zones *z, const struct bmc_ensemble_spec *spec, i
 			bmc_cause_set(cause, "cancelled.");
 			goto out;
 		}
-		rc = bmc_ensemble_draw(spec, idx, &mem);
-		if (rc != BMC_OK) {
+		if (spec->draws != NULL) {
+			mem = spec->draws[idx];
+		} else if ((rc = bmc_ensemble_draw(spec, idx, &mem)) != BMC_OK) {
 			bmc_cause_set(cause, "cannot draw member %llu for the overflight probability.",
 				      (unsigned long long)idx);
 			goto out;
 		}
+		/* The same wind stream the ensemble gave this member. */
 		if (use_pert)
-			bmc_wind_pert_draw(pert, spec->seed, idx);
+			bmc_wind_pert_draw(pert, bmc_ensemble_wind_seed(spec->seed),
+					   spec->wind_index != NULL ? spec->wind_index[idx] : idx);
 		bmc_track_clear(track);
 		if (bmc_flight_run(&spec->setup, &mem, use_pert ? pert : NULL, ws, &res, track,
 				   &fcause) != BMC_OK || res.end != BMC_END_LANDED) {
