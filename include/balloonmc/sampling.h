@@ -1,7 +1,8 @@
 /* Uniform numbers for member draws and the inverse distribution functions that shape them.
  * Pseudo-random: a GSL RNG (mt19937) seeded from a hash of (seed, member, dimension), so member i's
  * draws depend only on (seed, i) and switching one source off leaves the others' draws unchanged.
- * Quasi-random: point i + 1 of the Sobol sequence (gsl_qrng_sobol; point 0 is the origin). */
+ * Quasi-random: point i of the Sobol sequence as gsl_qrng_sobol gives it (it skips the origin:
+ * member 0 gets (1/2, 1/2, ...)). */
 #ifndef BMC_SAMPLING_H
 #define BMC_SAMPLING_H
 

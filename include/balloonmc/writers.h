@@ -1,1 +1,47 @@
-/* placeholder */
+/* Batch views of an ensemble: text reports, JSON objects, CSV, KML 2.2 and GeoJSON (RFC 7946).
+ * Each writes to a FILE and returns BMC_OK, or BMC_EIO when the stream reports an error. */
+#ifndef BMC_WRITERS_H
+#define BMC_WRITERS_H
+
+#include <stdio.h>
+
+#include "balloonmc/json_writer.h"
+#include "balloonmc/sensitivity.h"
+#include "balloonmc/stats.h"
+
+/* What a run produced, for every view. */
+struct bmc_run_view {
+	const struct bmc_mission *mission;
+	const struct bmc_ensemble_spec *spec;
+	const struct bmc_member_result *r;   /* spec->members results */
+	int n;
+	const struct bmc_stats *stats;
+	const bmc_track *track;              /* the deterministic track, may be NULL */
+	double elapsed_s;
+	int threads;
+};
+
+/* Points of the n-sigma ellipse (nsigma 1..3, or 0 for the sd ellipse) of st as a closed,
+ * counter-clockwise ring of npts + 1 points (the last repeats the first). */
+void bmc_ellipse_ring(const struct bmc_stats *st, int nsigma, int npts, double *lat, double *lon);
+
+/* One row per member: index, its draws, its landing; fixed formats so the bytes depend only on
+ * the results. Failed members have empty landing fields. */
+int bmc_csv_write_members(FILE *f, const struct bmc_member_result *r, int n);
+
+/* Landing points, the deterministic track and the 1/2/3-sigma ellipses. */
+int bmc_kml_write_run(FILE *f, const struct bmc_run_view *v);
+int bmc_geojson_write_run(FILE *f, const struct bmc_run_view *v);
+
+/* The run's JSON keys (DESIGN.md) into an open object of j. */
+void bmc_report_run_json(struct bmc_json *j, const struct bmc_run_view *v);
+/* The human report of a run. */
+int bmc_report_run_text(FILE *f, const struct bmc_run_view *v);
+/* The sensitivity JSON keys into an open object, and the human report. */
+void bmc_report_sensitivity_json(struct bmc_json *j, const struct bmc_ensemble_spec *spec,
+				 const struct bmc_sensitivity *s);
+int bmc_report_sensitivity_text(FILE *f, const struct bmc_mission *m,
+				const struct bmc_ensemble_spec *spec,
+				const struct bmc_sensitivity *s);
+
+#endif

@@ -1,14 +1,186 @@
+/* balloonmc bench: members per second of the full-physics ensemble, CPU time, peak memory and
+ * the landing error of the integrator against a tight-tolerance reference. */
 #include "config.h"
 
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
 
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
+
+#include "balloonmc/cause.h"
+#include "balloonmc/ensemble.h"
+#include "balloonmc/geo.h"
+#include "balloonmc/json_writer.h"
 #include "cli.h"
+
+#define REF_MEMBERS 200
+#define REF_RTOL_SCALE 1e-3
+
+static double
+now_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static double
+cpu_s(void)
+{
+	struct rusage ru;
+
+	getrusage(RUSAGE_SELF, &ru);
+	return ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + ru.ru_stime.tv_sec +
+	       ru.ru_stime.tv_usec * 1e-6;
+}
 
 int
 bmc_cmd_bench(int argc, char **argv)
 {
-	(void)argc;
-	(void)argv;
-	bmc_cli_error("bench", "this command is not built yet.");
-	return 2;
+	struct bmc_cli_common c;
+	struct bmc_mission m;
+	struct bmc_study study;
+	struct bmc_ensemble_spec spec, ref;
+	struct bmc_member_result *res = NULL, *rr = NULL;
+	struct rusage ru;
+	double t0, c0, wall, cpu, err[REF_MEMBERS], med = NAN, p95 = NAN, d, az, rwall = 0.0;
+	const char *v;
+	char *cause = NULL;
+	long n = 10000, threads = 0;
+	int i, r, rc, ex = 0, failed = 0, rfailed = 0, nref, nerr = 0;
+
+	memset(&c, 0, sizeof c);
+	for (i = 1; i < argc; i++) {
+		if ((r = bmc_cli_common_option(&c, argc, argv, &i)) < 0)
+			return 2;
+		if (r == 1)
+			continue;
+		if (strcmp(argv[i], "-n") == 0 || strcmp(argv[i], "--members") == 0) {
+			if ((v = bmc_cli_value("bench", argc, argv, &i)) == NULL)
+				return 2;
+			if (bmc_cli_parse_int(v, &n) != 0 || n < 1 || n > 10000000) {
+				bmc_cli_error("bench", "-n %s: the number of members must be a whole "
+					      "number from 1 to 10000000.", v);
+				return 2;
+			}
+		} else if (strcmp(argv[i], "--threads") == 0) {
+			if ((v = bmc_cli_value("bench", argc, argv, &i)) == NULL)
+				return 2;
+			if (bmc_cli_parse_int(v, &threads) != 0 || threads < 1 || threads > 1024) {
+				bmc_cli_error("bench", "--threads %s: the thread count must be a whole "
+					      "number from 1 to 1024.", v);
+				return 2;
+			}
+		} else {
+			bmc_cli_error("bench", "unknown option '%s'; usage: balloonmc bench [-m MISSION] "
+				      "[-n N] [--threads T] [--json].", argv[i]);
+			return 2;
+		}
+	}
+	if ((ex = bmc_cli_load_mission(&c, &m)) != 0)
+		return ex;
+	bmc_cli_catch_signals();
+	if ((rc = bmc_study_open(&m, &study, &cause)) != BMC_OK) {
+		fprintf(stderr, "balloonmc bench: %s\n", cause != NULL ? cause : "cannot set up.");
+		free(cause);
+		return rc == BMC_EFAIL ? 1 : 2;
+	}
+	bmc_ensemble_spec_from_mission(&m, &spec);
+	spec.setup = study.setup;
+	spec.setup.cancel = &bmc_cli_interrupted;
+	spec.members = (int)n;
+	spec.sources = BMC_SRC_ALL;
+	if (threads > 0)
+		spec.threads = (int)threads;
+	res = calloc((size_t)n, sizeof *res);
+	nref = n < REF_MEMBERS ? (int)n : REF_MEMBERS;
+	rr = calloc((size_t)nref, sizeof *rr);
+	if (res == NULL || rr == NULL) {
+		bmc_cli_error("bench", "out of memory for %ld members.", n);
+		ex = 1;
+		goto done;
+	}
+	t0 = now_s();
+	c0 = cpu_s();
+	rc = bmc_ensemble_run(&spec, res, &failed, &cause);
+	wall = now_s() - t0;
+	cpu = cpu_s() - c0;
+	if (rc != BMC_OK) {
+		ex = rc == BMC_ECANCEL ? 130 : 1;
+		if (ex == 1)
+			fprintf(stderr, "balloonmc bench: %s\n", cause != NULL ? cause : "the run failed.");
+		goto done;
+	}
+	bmc_cause_free(&cause);
+	/* The same first members with the tolerance scaled down: the integrator's landing error. */
+	ref = spec;
+	ref.members = nref;
+	ref.setup.rtol_scale = REF_RTOL_SCALE;
+	t0 = now_s();
+	rc = bmc_ensemble_run(&ref, rr, &rfailed, &cause);
+	rwall = now_s() - t0;
+	if (rc == BMC_ECANCEL) {
+		ex = 130;
+		goto done;
+	}
+	bmc_cause_free(&cause);
+	for (i = 0; i < nref; i++) {
+		if (res[i].end != BMC_END_LANDED || rr[i].end != BMC_END_LANDED)
+			continue;
+		bmc_geo_inverse(rr[i].landing_lat, rr[i].landing_lon, res[i].landing_lat,
+				res[i].landing_lon, &d, &az);
+		err[nerr++] = d;
+	}
+	if (nerr > 0) {
+		gsl_sort(err, 1, (size_t)nerr);
+		med = gsl_stats_quantile_from_sorted_data(err, 1, (size_t)nerr, 0.5);
+		p95 = gsl_stats_quantile_from_sorted_data(err, 1, (size_t)nerr, 0.95);
+	}
+	getrusage(RUSAGE_SELF, &ru);
+	if (c.json) {
+		struct bmc_json j;
+
+		bmc_json_init(&j, stdout, 1);
+		bmc_json_begin_object(&j, NULL);
+		bmc_json_int(&j, "members", n);
+		bmc_json_int(&j, "failed", failed);
+		bmc_json_int(&j, "threads", spec.threads > 0 ? spec.threads :
+			     bmc_ensemble_default_threads());
+		bmc_json_number(&j, "members_per_s", n / wall);
+		bmc_json_number(&j, "wall_s", wall);
+		bmc_json_number(&j, "cpu_s", cpu);
+		bmc_json_number(&j, "cpu_ms_per_member", 1e3 * cpu / n);
+		bmc_json_int(&j, "peak_rss_kb", ru.ru_maxrss);
+		bmc_json_int(&j, "reference_members", nerr);
+		bmc_json_number(&j, "reference_rtol_scale", REF_RTOL_SCALE);
+		bmc_json_number(&j, "reference_wall_s", rwall);
+		bmc_json_number(&j, "landing_error_median_m", med);
+		bmc_json_number(&j, "landing_error_p95_m", p95);
+		bmc_json_end_object(&j);
+		bmc_json_finish(&j);
+	} else {
+		printf("balloonmc bench: %s, %ld members, all four sources, %d threads\n",
+		       m.path[0] != '\0' ? m.path : "default mission", n,
+		       spec.threads > 0 ? spec.threads : bmc_ensemble_default_threads());
+		printf("  members per second   %.0f\n", n / wall);
+		printf("  wall time            %.3f s\n", wall);
+		printf("  CPU time             %.3f s (%.3f ms per member)\n", cpu, 1e3 * cpu / n);
+		printf("  peak memory          %.1f MB (ru_maxrss)\n", ru.ru_maxrss / 1024.0);
+		printf("  failed members       %d\n", failed);
+		printf("  landing error        median %.1f m, 95th percentile %.1f m\n", med, p95);
+		printf("                       (%d members against rtol x %g, %.2f s)\n", nerr,
+		       REF_RTOL_SCALE, rwall);
+	}
+done:
+	free(cause);
+	free(res);
+	free(rr);
+	bmc_study_close(&study);
+	return ex;
 }

@@ -142,9 +142,11 @@ bmc_ensemble_draw_from_uniforms(const struct bmc_ensemble_spec *spec, const doub
 	/* Operational uncertainty (lift) also carries the ballast and valve factors; one factor
 	 * multiplies every ballast drop, its sd relative to the mean drop. */
 	if (spec->sources & BMC_SRC_LIFT) {
-		/* free lift ratio ~ N(1 + f, sd); the flight sets the gas for ratio * weight */
-		mem->free_lift = bmc_sampling_normal(u[BMC_DIM_LIFT], 1.0 + mem->free_lift,
-						     spec->lift_sd) - 1.0;
+		/* free lift ratio ~ N(1 + f, sd); the flight sets the gas for ratio * weight
+		 * (a zero sd keeps f exactly: 1 + f - 1 may round) */
+		if (spec->lift_sd > 0.0)
+			mem->free_lift = bmc_sampling_normal(u[BMC_DIM_LIFT], 1.0 + mem->free_lift,
+							     spec->lift_sd) - 1.0;
 		mb = mean_ballast_kg(m);
 		if (mb > 0.0 && spec->ballast_sd_kg > 0.0)
 			mem->ballast_factor = bmc_sampling_normal_positive(u[BMC_DIM_BALLAST], 1.0,
@@ -227,6 +229,7 @@ struct worker {
 	bmc_flight_ws *ws;
 	bmc_wind_pert *pert;
 	bmc_sampler *sampler;
+	int own_sampler;
 	int first_fail;          /* lowest failed member index, or -1 */
 	char *fail_cause;
 };
@@ -333,7 +336,8 @@ worker_release(struct worker *w)
 {
 	bmc_flight_ws_free(w->ws);
 	bmc_wind_pert_free(w->pert);
-	bmc_sampler_free(w->sampler);
+	if (w->own_sampler)
+		bmc_sampler_free(w->sampler);
 	free(w->fail_cause);
 }
 
@@ -373,9 +377,14 @@ bmc_ensemble_run(const struct bmc_ensemble_spec *spec, struct bmc_member_result 
 		ws[t].run = &run;
 		ws[t].first_fail = -1;
 		ws[t].ws = bmc_flight_ws_alloc();
-		ws[t].sampler = bmc_sampler_alloc(spec->sampling, spec->seed);
+		/* Sobol: one sampler with the N points precomputed, read by every worker */
+		if (spec->sampling != BMC_SAMPLING_SOBOL || t == 0)
+			ws[t].sampler = bmc_sampler_alloc(spec->sampling, spec->seed);
+		else
+			ws[t].sampler = ws[0].sampler;
+		ws[t].own_sampler = spec->sampling != BMC_SAMPLING_SOBOL || t == 0;
 		if (ws[t].ws == NULL || ws[t].sampler == NULL ||
-		    (spec->draws == NULL &&
+		    (spec->draws == NULL && t == 0 &&
 		     bmc_sampler_reserve(ws[t].sampler, (uint64_t)spec->members) != BMC_OK)) {
 			bmc_cause_set(cause, "out of memory for the ensemble workers.");
 			rc = BMC_ENOMEM;

@@ -68,7 +68,8 @@ bmc_sampler_free(bmc_sampler *s)
 	free(s);
 }
 
-/* Sobol point k (k >= 1) from the generator, restarting when k is behind it. */
+/* Sobol point k from the generator (gsl_qrng_sobol starts after the origin, at (1/2, ...)),
+ * restarting when k is behind it. */
 static void
 sobol_point(bmc_sampler *s, uint64_t k, double *u)
 {
@@ -97,7 +98,7 @@ bmc_sampler_reserve(bmc_sampler *s, uint64_t n)
 	gsl_qrng_init(s->qrng);
 	s->qnext = 0;
 	for (i = 0; i < n; i++)
-		sobol_point(s, i + 1, s->points + i * BMC_DIM_COUNT);
+		sobol_point(s, i, s->points + i * BMC_DIM_COUNT);
 	s->npoints = n;
 	return BMC_OK;
 }
@@ -121,7 +122,7 @@ bmc_sampler_uniforms(bmc_sampler *s, uint64_t i, double *u)
 			for (d = 0; d < BMC_DIM_COUNT; d++)
 				u[d] = s->points[i * BMC_DIM_COUNT + d];
 		} else {
-			sobol_point(s, i + 1, u);
+			sobol_point(s, i, u);
 		}
 		for (d = 0; d < BMC_DIM_COUNT; d++)
 			u[d] = open_unit(u[d]);

@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <setjmp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -179,6 +180,37 @@ add_rec(struct loader *L, const struct rec *r)
 }
 
 /* Reads one message of a field we use into a record; returns BMC_OK, or an error with cause. */
+/* eccodes aborts on some corrupt packings; its assertion hook jumps back here instead. */
+static __thread sigjmp_buf *assert_jump;
+static __thread char assert_text[256];
+
+static void
+on_codes_assertion(const char *message)
+{
+	if (assert_jump != NULL) {
+		snprintf(assert_text, sizeof assert_text, "%s", message);
+		siglongjmp(*assert_jump, 1);
+	}
+	abort();
+}
+
+static int
+guarded_get_values(codes_handle *h, double *buf, size_t *k)
+{
+	sigjmp_buf jb;
+	int rc;
+
+	assert_text[0] = '\0';
+	if (sigsetjmp(jb, 0) != 0) {
+		assert_jump = NULL;
+		return -1;
+	}
+	assert_jump = &jb;
+	rc = codes_get_double_array(h, "values", buf, k);
+	assert_jump = NULL;
+	return rc;
+}
+
 static int
 read_message(struct loader *L, codes_handle *h, int fi, int msgno, int field, double pa,
 	     char **cause)
@@ -243,9 +275,10 @@ read_message(struct loader *L, codes_handle *h, int fi, int msgno, int field, do
 		L->bufcap = n;
 	}
 	k = n;
-	if (codes_get_double_array(h, "values", L->buf, &k) != 0 || k != n) {
-		bmc_cause_set(cause, "%s: message %d (%s) could not be decoded; the file is corrupt.",
-			      file, msgno, field_names[field]);
+	if (guarded_get_values(h, L->buf, &k) != 0 || k != n) {
+		bmc_cause_set(cause, "%s: message %d (%s) could not be decoded%s%s; the file is corrupt.",
+			      file, msgno, field_names[field], assert_text[0] ? ": " : "", assert_text);
+		assert_text[0] = '\0';
 		return BMC_EINPUT;
 	}
 	missing = get_double(h, "missingValue", 9999.0);
@@ -638,6 +671,7 @@ bmc_grib_load(const char *const *files, int nfiles, struct bmc_grid **out, char 
 	L.files = files;
 	L.nfiles = nfiles;
 	codes_context_set_logging_proc(codes_context_get_default(), quiet_log);
+	codes_set_codes_assertion_failed_proc(on_codes_assertion);
 	for (fi = 0; fi < nfiles && rc == BMC_OK; fi++)
 		rc = read_file(&L, fi, cause);
 	if (rc == BMC_OK)

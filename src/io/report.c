@@ -1,0 +1,288 @@
+/* Human reports and JSON objects of runs and sensitivity studies. */
+#include "config.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#include "balloonmc/cause.h"
+#include "balloonmc/geo.h"
+#include "balloonmc/timeutil.h"
+#include "balloonmc/writers.h"
+
+static const unsigned all_bits[4] = { BMC_SRC_LIFT, BMC_SRC_DRAG, BMC_SRC_WIND, BMC_SRC_VOLUME };
+
+static const char *
+wind_mode_name(int mode)
+{
+	return mode == BMC_WIND_PAPER ? "paper" : mode == BMC_WIND_CORRELATED ? "correlated" :
+	       "ensemble";
+}
+
+static void
+json_sources(struct bmc_json *j, unsigned bits)
+{
+	int k;
+
+	bmc_json_begin_array(j, "sources");
+	for (k = 0; k < 4; k++)
+		if (bits & all_bits[k])
+			bmc_json_string(j, NULL, bmc_source_name(all_bits[k]));
+	bmc_json_end_array(j);
+}
+
+static void
+json_ellipse(struct bmc_json *j, const char *key, const struct bmc_ellipse *e)
+{
+	bmc_json_begin_object(j, key);
+	bmc_json_number(j, "semi_major_km", e->semi_major_km);
+	bmc_json_number(j, "semi_minor_km", e->semi_minor_km);
+	bmc_json_number(j, "azimuth_deg", e->azimuth_deg);
+	bmc_json_end_object(j);
+}
+
+void
+bmc_report_run_json(struct bmc_json *j, const struct bmc_run_view *v)
+{
+	const struct bmc_stats *st = v->stats;
+
+	bmc_json_int(j, "members", st->members);
+	bmc_json_int(j, "failed", st->failed);
+	bmc_json_int(j, "seed", (long long)v->spec->seed);
+	json_sources(j, v->spec->sources);
+	bmc_json_string(j, "sampling", v->spec->sampling == BMC_SAMPLING_SOBOL ? "sobol" : "pseudo");
+	bmc_json_begin_object(j, "deterministic");
+	bmc_json_number(j, "lat", st->det_lat);
+	bmc_json_number(j, "lon", bmc_geo_wrap_lon(st->det_lon));
+	bmc_json_end_object(j);
+	bmc_json_begin_object(j, "mean");
+	bmc_json_number(j, "lat", st->mean_lat);
+	bmc_json_number(j, "lon", st->mean_lon);
+	bmc_json_number(j, "east_km", st->mean_east_km);
+	bmc_json_number(j, "north_km", st->mean_north_km);
+	bmc_json_end_object(j);
+	bmc_json_number(j, "sd_east_km", st->sd_east_km);
+	bmc_json_number(j, "sd_north_km", st->sd_north_km);
+	bmc_json_number(j, "cov_en_km2", st->cov_en);
+	bmc_json_number(j, "lat_range_deg", st->lat_range_deg);
+	bmc_json_number(j, "lon_range_deg", st->lon_range_deg);
+	bmc_json_begin_object(j, "lat");
+	bmc_json_number(j, "min", st->lat_min);
+	bmc_json_number(j, "max", st->lat_max);
+	bmc_json_end_object(j);
+	bmc_json_begin_object(j, "lon");
+	bmc_json_number(j, "min", st->lon_min);
+	bmc_json_number(j, "max", st->lon_max);
+	bmc_json_end_object(j);
+	bmc_json_begin_object(j, "filtered_3sigma");
+	bmc_json_int(j, "kept", st->filtered);
+	bmc_json_number(j, "lat_range_deg", st->f_lat_range_deg);
+	bmc_json_number(j, "lon_range_deg", st->f_lon_range_deg);
+	bmc_json_end_object(j);
+	json_ellipse(j, "ellipse_1sigma", &st->ellipse[0]);
+	json_ellipse(j, "ellipse_2sigma", &st->ellipse[1]);
+	json_ellipse(j, "ellipse_3sigma", &st->ellipse[2]);
+	json_ellipse(j, "ellipse_sd", &st->ellipse_sd);
+	bmc_json_number(j, "cep50_km", st->cep50_km);
+	bmc_json_number(j, "cep95_km", st->cep95_km);
+	bmc_json_number(j, "p_land", st->p_land);
+	bmc_json_number(j, "elapsed_s", v->elapsed_s);
+	bmc_json_number(j, "members_per_s", v->elapsed_s > 0.0 ? st->members / v->elapsed_s : NAN);
+	bmc_json_int(j, "threads", v->threads);
+}
+
+static void
+fmt_time(double t, int offset, char *buf, size_t len)
+{
+	bmc_time_format(t, offset, buf, len);
+}
+
+int
+bmc_report_run_text(FILE *f, const struct bmc_run_view *v)
+{
+	const struct bmc_stats *st = v->stats;
+	const struct bmc_mission *m = v->mission;
+	char tbuf[64];
+	int k, first = 1;
+
+	fmt_time(m->launch.time, m->launch.tz_offset_s, tbuf, sizeof tbuf);
+	fprintf(f, "balloonmc Monte Carlo ensemble\n\n");
+	fprintf(f, "Launch        %s (%.4f N, %.4f E) at %s\n",
+		m->launch.site[0] != '\0' ? m->launch.site : "-", m->launch.latitude,
+		m->launch.longitude, tbuf);
+	fprintf(f, "Members       %d (%d landed, %d failed), seed %llu, %s sampling, %d threads\n",
+		st->members, st->landed, st->failed, (unsigned long long)v->spec->seed,
+		v->spec->sampling == BMC_SAMPLING_SOBOL ? "Sobol" : "pseudo-random", v->threads);
+	fprintf(f, "Sources       ");
+	for (k = 0; k < 4; k++) {
+		unsigned b = all_bits[k];
+
+		if (!(v->spec->sources & b))
+			continue;
+		fprintf(f, "%s", first ? "" : ", ");
+		first = 0;
+		if (b == BMC_SRC_LIFT)
+			fprintf(f, "lift (free-lift ratio sd %g)", v->spec->lift_sd);
+		else if (b == BMC_SRC_DRAG)
+			fprintf(f, "drag (Cd sd %g)", v->spec->drag_sd);
+		else if (b == BMC_SRC_VOLUME)
+			fprintf(f, "volume (sd %g)", v->spec->volume_sd);
+		else
+			fprintf(f, "wind (%s, fraction %g)", wind_mode_name(v->spec->wind.mode),
+				v->spec->wind.fraction);
+	}
+	fprintf(f, "%s\n", first ? "none" : "");
+	fprintf(f, "Elapsed       %.2f s (%.0f members/s)\n\n", v->elapsed_s,
+		v->elapsed_s > 0.0 ? st->members / v->elapsed_s : 0.0);
+	fprintf(f, "Landing points\n");
+	fprintf(f, "  deterministic  %10.5f N %10.5f E   (nominal member, unperturbed wind)\n",
+		st->det_lat, bmc_geo_wrap_lon(st->det_lon));
+	fprintf(f, "  mean           %10.5f N %10.5f E   (%+.2f km east, %+.2f km north of it)\n",
+		st->mean_lat, st->mean_lon, st->mean_east_km, st->mean_north_km);
+	fprintf(f, "  sd             %.2f km east, %.2f km north (correlation %.2f)\n",
+		st->sd_east_km, st->sd_north_km,
+		st->sd_east_km > 0 && st->sd_north_km > 0 ?
+		st->cov_en / (st->sd_east_km * st->sd_north_km) : 0.0);
+	fprintf(f, "  latitude       %.4f .. %.4f (range %.4f deg)\n", st->lat_min, st->lat_max,
+		st->lat_range_deg);
+	fprintf(f, "  longitude      %.4f .. %.4f (range %.4f deg)\n", st->lon_min, st->lon_max,
+		st->lon_range_deg);
+	fprintf(f, "  3-sigma filter %d kept; ranges %.4f deg lat, %.4f deg lon\n", st->filtered,
+		st->f_lat_range_deg, st->f_lon_range_deg);
+	fprintf(f, "  CEP            %.2f km (50%%), %.2f km (95%%) around the mean\n",
+		st->cep50_km, st->cep95_km);
+	if (st->p_land >= 0.0)
+		fprintf(f, "  on land        %.1f%% (land fraction of the weather's mask >= 0.5)\n",
+			100.0 * st->p_land);
+	else
+		fprintf(f, "  on land        unknown (the weather has no land mask)\n");
+	fprintf(f, "\nEllipses (semi-major x semi-minor km, azimuth of the major axis from north)\n");
+	for (k = 0; k < 3; k++)
+		fprintf(f, "  %d-sigma  %8.2f x %7.2f km  %6.1f deg\n", k + 1,
+			st->ellipse[k].semi_major_km, st->ellipse[k].semi_minor_km,
+			st->ellipse[k].azimuth_deg);
+	fprintf(f, "\nHow to read this: the n-sigma ellipse holds the same share of landings as\n"
+		"+-n sd of a normal law in one dimension (68.3%%, 95.4%%, 99.7%%): its semi-axes\n"
+		"are 1.515, 2.486 and 3.439 times the sd along the principal axes. The ranges are\n"
+		"max - min over all landed members, as in the thesis's figures; the 3-sigma filter\n"
+		"keeps members within 3 sd of the mean in both latitude and longitude, as the\n"
+		"thesis did before drawing its heat maps. CEP is the radius around the mean point\n"
+		"holding that share of the landings.\n");
+	return ferror(f) ? BMC_EIO : BMC_OK;
+}
+
+void
+bmc_report_sensitivity_json(struct bmc_json *j, const struct bmc_ensemble_spec *spec,
+			    const struct bmc_sensitivity *s)
+{
+	int i;
+
+	bmc_json_int(j, "members", spec->members);
+	bmc_json_int(j, "seed", (long long)spec->seed);
+	json_sources(j, spec->sources);
+	bmc_json_string(j, "output", "landing offset along the major axis of the all-sources "
+			"ellipse (km)");
+	bmc_json_number(j, "output_azimuth_deg", s->output_azimuth_deg);
+	bmc_json_number(j, "output_variance_km2", s->output_variance_km2);
+	bmc_json_int(j, "sobol_base_n", s->sobol_base_n);
+	bmc_json_int(j, "sobol_used", s->sobol_used);
+	bmc_json_begin_array(j, "rows");
+	for (i = 0; i < s->nrows; i++) {
+		const struct bmc_sens_row *r = &s->rows[i];
+
+		bmc_json_begin_object(j, NULL);
+		bmc_json_string(j, "source", r->name);
+		bmc_json_number(j, "sd_input", r->sd_input);
+		bmc_json_int(j, "failed", r->stats.failed);
+		bmc_json_number(j, "lat_range_deg", r->stats.lat_range_deg);
+		bmc_json_number(j, "lon_range_deg", r->stats.lon_range_deg);
+		bmc_json_number(j, "sd_east_km", r->stats.sd_east_km);
+		bmc_json_number(j, "sd_north_km", r->stats.sd_north_km);
+		json_ellipse(j, "ellipse_3sigma", &r->stats.ellipse[2]);
+		bmc_json_number(j, "cep50_km", r->stats.cep50_km);
+		bmc_json_number(j, "first_order", r->first_order);
+		bmc_json_number(j, "first_order_err", r->first_order_err);
+		bmc_json_number(j, "total_order", r->total_order);
+		bmc_json_number(j, "total_order_err", r->total_order_err);
+		bmc_json_end_object(j);
+	}
+	bmc_json_end_array(j);
+	bmc_json_begin_array(j, "ranking");
+	for (i = 0; i < s->nranked; i++)
+		bmc_json_string(j, NULL, s->rows[s->rank[i]].name);
+	bmc_json_end_array(j);
+	bmc_json_begin_object(j, "tolerance");
+	bmc_json_number(j, "lift_sd", s->tol_lift_sd);
+	bmc_json_number(j, "drag_sd", s->tol_drag_sd);
+	bmc_json_string(j, "measure", "lon_range_deg");
+	bmc_json_number(j, "target_lon_range_deg", s->tol_target_lon_range_deg);
+	bmc_json_number(j, "lift_sd_linear", s->tol_lift_sd_linear);
+	bmc_json_number(j, "drag_sd_linear", s->tol_drag_sd_linear);
+	bmc_json_number(j, "lift_check_lon_range_deg", s->tol_lift_check_range_deg);
+	bmc_json_number(j, "drag_check_lon_range_deg", s->tol_drag_check_range_deg);
+	bmc_json_number(j, "lift_sd_by_major_sd", s->tol_lift_sd_major);
+	bmc_json_number(j, "drag_sd_by_major_sd", s->tol_drag_sd_major);
+	bmc_json_end_object(j);
+	bmc_json_number(j, "elapsed_s", s->elapsed_s);
+}
+
+int
+bmc_report_sensitivity_text(FILE *f, const struct bmc_mission *m,
+			    const struct bmc_ensemble_spec *spec, const struct bmc_sensitivity *s)
+{
+	char tbuf[64];
+	double sum = 0.0;
+	int i;
+
+	bmc_time_format(m->launch.time, m->launch.tz_offset_s, tbuf, sizeof tbuf);
+	fprintf(f, "balloonmc sensitivity study\n\n");
+	fprintf(f, "Launch   %s (%.4f N, %.4f E) at %s\n",
+		m->launch.site[0] != '\0' ? m->launch.site : "-", m->launch.latitude,
+		m->launch.longitude, tbuf);
+	fprintf(f, "Members  %d per run, seed %llu; %.1f s in all\n\n", spec->members,
+		(unsigned long long)spec->seed, s->elapsed_s);
+	fprintf(f, "One source at a time (the thesis's Figs. 11-14) and all together (Fig. 10)\n");
+	fprintf(f, "%-7s %9s %9s %9s %8s %8s %21s %8s\n", "source", "sd_input", "lat_rng", "lon_rng",
+		"sd_E_km", "sd_N_km", "3-sigma ellipse km", "failed");
+	for (i = 0; i < s->nrows; i++) {
+		const struct bmc_sens_row *r = &s->rows[i];
+
+		fprintf(f, "%-7s %9.4g %9.4f %9.4f %8.2f %8.2f %8.2f x %6.2f %4.0f %5d\n", r->name,
+			r->sd_input, r->stats.lat_range_deg, r->stats.lon_range_deg,
+			r->stats.sd_east_km, r->stats.sd_north_km, r->stats.ellipse[2].semi_major_km,
+			r->stats.ellipse[2].semi_minor_km, r->stats.ellipse[2].azimuth_deg,
+			r->stats.failed);
+	}
+	fprintf(f, "\nSobol indices of the landing offset along the major axis of the all-sources\n"
+		"ellipse (azimuth %.1f deg, variance %.2f km^2; Saltelli 2010 first order, Jansen\n"
+		"total; +- is the bootstrap sd; base sample %d, %d usable)\n",
+		s->output_azimuth_deg, s->output_variance_km2, s->sobol_base_n, s->sobol_used);
+	fprintf(f, "%-7s %16s %16s\n", "source", "first order", "total");
+	for (i = 0; i < s->nranked; i++) {
+		const struct bmc_sens_row *r = &s->rows[s->rank[i]];
+
+		fprintf(f, "%-7s %7.3f +- %5.3f %7.3f +- %5.3f\n", r->name, r->first_order,
+			r->first_order_err, r->total_order, r->total_order_err);
+		if (!isnan(r->first_order))
+			sum += r->first_order;
+	}
+	fprintf(f, "Ranked by the total index: ");
+	for (i = 0; i < s->nranked; i++)
+		fprintf(f, "%s%s", i ? " > " : "", s->rows[s->rank[i]].name);
+	fprintf(f, ".\nThe first-order indices sum to %.3f: the remaining %.3f of the variance\n"
+		"comes from interactions between sources (and estimation noise).\n", sum, 1.0 - sum);
+	fprintf(f, "\nTolerance (the thesis's conclusion): the sds whose longitude range of landings\n"
+		"equals the wind-only range, %.4f deg. Estimated from the local linearity (range\n"
+		"proportional to sd), then corrected by one secant step from a check run at that sd.\n",
+		s->tol_target_lon_range_deg);
+	fprintf(f, "  lift_sd  %.4f   (linear %.4f; check run range %.4f deg; by major-axis sd %.4f)\n",
+		s->tol_lift_sd, s->tol_lift_sd_linear, s->tol_lift_check_range_deg,
+		s->tol_lift_sd_major);
+	fprintf(f, "  drag_sd  %.4f   (linear %.4f; check run range %.4f deg; by major-axis sd %.4f)\n",
+		s->tol_drag_sd, s->tol_drag_sd_linear, s->tol_drag_check_range_deg,
+		s->tol_drag_sd_major);
+	fprintf(f, "The thesis found 0.007 and 0.032 for its case (GFS of 2015-06-30, Goheung).\n");
+	fprintf(f, "\nHow to read this: a first-order index is the share of the landing variance\n"
+		"that one source explains alone; the total index adds its interactions with the\n"
+		"others. A total index near 0 means the source can be fixed at its nominal value.\n");
+	return ferror(f) ? BMC_EIO : BMC_OK;
+}

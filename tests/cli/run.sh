@@ -1,2 +1,77 @@
 #!/bin/sh
-exit 77
+# balloonmc run: the JSON contract, the degenerate limit, a large run, usage errors, SIGINT.
+. "$BMC_SRCDIR/tests/cli/lib.sh"
+
+# The JSON keys of DESIGN.md on a small run of the default mission (all four sources).
+if expect_exit 0 "$BMC_BIN" run -n 200 --seed 2385 --json; then
+	ok=$(json_get "all(k in j for k in ['members','failed','seed','sources','deterministic','mean','sd_east_km','sd_north_km','lat_range_deg','lon_range_deg','ellipse_3sigma','cep50_km','p_land','elapsed_s','members_per_s'])")
+	[ "$ok" = True ] || fail "run --json lacks a key of DESIGN.md: $(head -c 300 "$T/out")"
+	ok=$(json_get "j['members'] == 200 and j['seed'] == 2385 and sorted(j['sources']) == ['drag','lift','volume','wind']")
+	[ "$ok" = True ] || fail "members/seed/sources wrong"
+	ok=$(json_get "sorted(j['ellipse_3sigma'].keys()) == ['azimuth_deg','semi_major_km','semi_minor_km'] and j['ellipse_3sigma']['semi_major_km'] >= j['ellipse_3sigma']['semi_minor_km'] > 0")
+	[ "$ok" = True ] || fail "ellipse_3sigma malformed"
+	# the 3-sigma semi-major axis is 3.4394 times the 1-sigma-axis sd (chi-square, 2 dof, 99.73%)
+	ok=$(json_get "abs(j['ellipse_3sigma']['semi_major_km'] / j['ellipse_sd']['semi_major_km'] - 3.4394) < 1e-3")
+	[ "$ok" = True ] || fail "the 3-sigma ellipse is not 3.4394 sd"
+	ok=$(json_get "j['members_per_s'] > 0 and j['cep50_km'] > 0 and j['lat_range_deg'] > 0")
+	[ "$ok" = True ] || fail "no spread or speed reported"
+	pass "run --json has the contract keys"
+fi
+
+# Every sd zero and the wind off: all members land on the deterministic point.
+if expect_exit 0 "$BMC_BIN" run -n 40 --only lift,drag,volume --set uncertainty.lift_sd=0 \
+	--set uncertainty.drag_sd=0 --set uncertainty.volume_sd=0 --json; then
+	ok=$(json_get "j['lat_range_deg'] == 0 and j['lon_range_deg'] == 0 and j['sd_east_km'] == 0 and j['mean']['lat'] == j['deterministic']['lat'] and j['mean']['lon'] == j['deterministic']['lon']")
+	[ "$ok" = True ] || fail "zero sds did not land every member on the deterministic point: $(head -c 400 "$T/out")"
+	pass "zero sds land on the deterministic point"
+fi
+
+# --only picks the sources: lift alone spreads, and the JSON names only it.
+if expect_exit 0 "$BMC_BIN" run -n 50 --only lift --json; then
+	ok=$(json_get "j['sources'] == ['lift'] and j['lon_range_deg'] > 0")
+	[ "$ok" = True ] || fail "--only lift: $(head -c 300 "$T/out")"
+fi
+
+# A large run of the default mission completes and reports members per second
+# (10,000 members with BMC_FULL_CHECK=1; 1,000 otherwise to keep make check quick).
+N=1000
+[ "${BMC_FULL_CHECK:-0}" = 1 ] && N=10000
+if expect_exit 0 "$BMC_BIN" run -n "$N" --json; then
+	ok=$(json_get "j['members'] == $N and j['members_per_s'] > 0 and j['failed'] < $N / 100")
+	[ "$ok" = True ] || fail "the $N-member run: $(head -c 300 "$T/out")"
+	pass "$N members at $(json_get "round(j['members_per_s'])") members/s"
+fi
+
+# The human report goes to stdout without --json.
+if expect_exit 0 "$BMC_BIN" run -n 30; then
+	grep -q "Ellipses" "$T/out" || fail "the text report has no ellipses"
+	grep -q "deterministic" "$T/out" || fail "the text report has no deterministic landing"
+fi
+
+# Usage errors: exit 2 with a sentence.
+expect_exit 2 "$BMC_BIN" run -n 0 && expect_err "number of members"
+expect_exit 2 "$BMC_BIN" run -n abc && expect_err "number of members"
+expect_exit 2 "$BMC_BIN" run --only lift,helium && expect_err "'helium' is not an uncertainty source"
+expect_exit 2 "$BMC_BIN" run --threads 0 && expect_err "thread count"
+expect_exit 2 "$BMC_BIN" run --seed -4 && expect_err "seed"
+expect_exit 2 "$BMC_BIN" run --frobnicate && expect_err "unknown option"
+expect_exit 2 "$BMC_BIN" run --csv && expect_err "needs a value"
+expect_exit 2 "$BMC_BIN" run --set uncertainty.lift_sd=7 && expect_err "lift_sd"
+
+# Every member failing is a failed computation: exit 1.
+expect_exit 1 "$BMC_BIN" run -n 10 --set flight.max_duration_s=600 && expect_err "did not land"
+
+# SIGINT during a run: exit 130 and no output file under its final name (nor a temporary one).
+"$BMC_BIN" run -n 1000000 --csv "$T/int.csv" --kml "$T/int.kml" >"$T/out" 2>"$T/err" &
+pid=$!
+sleep 1
+kill -INT "$pid"
+wait "$pid"
+st=$?
+[ "$st" -eq 130 ] || fail "SIGINT: exit $st, expected 130"
+[ -e "$T/int.csv" ] && fail "SIGINT left $T/int.csv"
+[ -e "$T/int.kml" ] && fail "SIGINT left $T/int.kml"
+ls "$T" | grep -q "int.csv." && fail "SIGINT left a temporary file: $(ls "$T")"
+[ "$st" -eq 130 ] && pass "SIGINT cancels with 130 and writes nothing"
+
+finish

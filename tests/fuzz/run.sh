@@ -1,0 +1,30 @@
+#!/bin/sh
+# Builds the libFuzzer targets with clang (AddressSanitizer + UBSan) and runs each for SECONDS
+# on a copy of its seed corpus. Usage: tests/fuzz/run.sh [SECONDS] (from the top of the tree).
+set -u
+secs=${1:-30}
+top=$(cd "$(dirname "$0")/../.." && pwd)
+dir="$top/_ci/fuzz"
+rm -rf "$dir" && mkdir -p "$dir" || exit 1
+cd "$dir" || exit 1
+san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
+CC=clang "$top/configure" -q CFLAGS="-g -O1 -fsanitize=fuzzer-no-link $san" >/dev/null || exit 1
+make -j2 libballoonmc.a >build.log 2>&1 || { tail -20 build.log; exit 1; }
+libs="$(pkg-config --libs gsl eccodes libcurl inih json-c) -lm -pthread"
+status=0
+for t in mission grib zones; do
+	clang -g -O1 -fsanitize=fuzzer $san -I. -I"$top/include" "$top/tests/fuzz/fuzz_$t.c" \
+		libballoonmc.a $libs -o "fuzz_$t" || { status=1; continue; }
+	mkdir -p "corpus_$t" "crash_$t"
+	cp "$top/tests/fuzz/corpus/$t/"* "corpus_$t/"
+	echo "== fuzz_$t: ${secs}s"
+	if ! ./"fuzz_$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
+		-artifact_prefix="crash_$t/" "corpus_$t" >"fuzz_$t.log" 2>&1; then
+		tail -40 "fuzz_$t.log"
+		echo "fuzz_$t found a crash: $(ls "crash_$t")"
+		status=1
+	else
+		grep -E '^Done|#[0-9]+.*DONE' "fuzz_$t.log" | tail -1
+	fi
+done
+exit $status
