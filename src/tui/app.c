@@ -16,6 +16,7 @@
 
 #include "balloonmc/cause.h"
 #include "balloonmc/constants.h"
+#include "balloonmc/sampling.h"
 #include "../cli/cli.h"
 #include "tui.h"
 
@@ -56,6 +57,14 @@ bmc_tui_running(const struct bmc_tui *t)
 }
 
 int
+bmc_tui_det_visible(struct bmc_tui *t)
+{
+	if (t->thread_live && t->job.kind == BMC_JOB_RUN)
+		return atomic_load_explicit(&t->job.det_ready, memory_order_acquire) && t->det_ok;
+	return t->det_ok;
+}
+
+int
 bmc_tui_run_stale(const struct bmc_tui *t)
 {
 	return t->have_run && t->run_gen != t->gen;
@@ -65,6 +74,12 @@ int
 bmc_tui_sens_stale(const struct bmc_tui *t)
 {
 	return t->have_sens && t->sens_gen != t->gen;
+}
+
+int
+bmc_tui_scan_stale(const struct bmc_tui *t)
+{
+	return t->have_scan && t->scan_gen != t->gen;
 }
 
 /* The weather keys differ (the file must be read again). */
@@ -81,7 +96,8 @@ bmc_tui_prepare(struct bmc_tui *t)
 	char *cause = NULL;
 	const char *w;
 
-	if (t->wx == NULL || weather_changed(&t->wx_mission, &t->mission)) {
+	/* The worker reads the weather: never replace it while a job runs. */
+	if (!t->thread_live && (t->wx == NULL || weather_changed(&t->wx_mission, &t->mission))) {
 		bmc_weather_free(t->wx);
 		t->wx = NULL;
 		if (bmc_weather_from_mission(&t->mission, &t->wx, &cause) != BMC_OK) {
@@ -92,9 +108,27 @@ bmc_tui_prepare(struct bmc_tui *t)
 		}
 		t->wx_mission = t->mission;
 	}
+	if (!t->thread_live && (t->zones == NULL ||
+				memcmp(&t->zones_mission.zones, &t->mission.zones,
+				       sizeof t->mission.zones) != 0)) {
+		bmc_zones *z = NULL;
+
+		if (bmc_zones_from_mission(&t->mission, &z, &cause) != BMC_OK) {
+			bmc_tui_message(t, BMC_ROLE_ERROR, "%s",
+					cause != NULL ? cause : "The zone files could not be read.");
+			free(cause);
+			return -1;
+		}
+		bmc_zones_free(t->zones);
+		t->zones = z;
+		t->zones_mission = t->mission;
+		free(t->risk);
+		t->risk = calloc((size_t)bmc_zones_count(z) + 1, sizeof *t->risk);
+		t->risk_ok = 0;
+	}
 	free(t->wx_warning);
 	t->wx_warning = NULL;
-	w = bmc_weather_warning(t->wx, t->mission.launch.time,
+	w = t->wx == NULL ? NULL : bmc_weather_warning(t->wx, t->mission.launch.time,
 				t->mission.launch.time + t->mission.flight.max_duration_s,
 				t->mission.weather.max_time_gap_h);
 	if (w != NULL)
@@ -119,27 +153,28 @@ bmc_tui_prepare(struct bmc_tui *t)
 	return 0;
 }
 
-/* Progress from the engine's worker threads: keep the largest count seen. */
+/* Progress from the engine's worker threads: the batch's base plus its count, the largest seen. */
 static void
 job_progress(void *user, int done, int total)
 {
 	struct bmc_tui_job *j = user;
+	int v = j->batch_base + done;
 	int old = atomic_load_explicit(&j->done, memory_order_relaxed);
 
-	atomic_store_explicit(&j->total, total, memory_order_relaxed);
-	while (done > old && !atomic_compare_exchange_weak_explicit(&j->done, &old, done,
-								    memory_order_release,
-								    memory_order_relaxed))
+	(void)total;
+	while (v > old && !atomic_compare_exchange_weak_explicit(&j->done, &old, v,
+								 memory_order_relaxed,
+								 memory_order_relaxed))
 		;
 }
 
-/* Re-flies members picked at the extremes of the landing distribution (north, south, east, west). */
+/* Re-flies members picked at the extremes of the landing distribution (north, south, east, west)
+ * with their own draws and wind perturbation streams, recording their tracks. */
 static void
 fly_extremes(struct bmc_tui *t, bmc_flight_ws *ws)
 {
 	struct bmc_tui_job *j = &t->job;
 	struct bmc_flight_result res;
-	struct bmc_member mem;
 	bmc_wind_pert *pert = NULL;
 	char *cause = NULL;
 	int i, k, best[BMC_TUI_EXTREMES] = { -1, -1, -1, -1 };
@@ -167,19 +202,92 @@ fly_extremes(struct bmc_tui *t, bmc_flight_ws *ws)
 	for (k = 0; k < BMC_TUI_EXTREMES; k++) {
 		t->ext_member[k] = -1;
 		bmc_track_clear(t->ext_track[k]);
-		if (best[k] < 0 || j->cancel)
+		if (best[k] < 0 || __atomic_load_n(&j->cancel, __ATOMIC_RELAXED))
 			continue;
-		if (bmc_ensemble_draw(&j->spec, (uint64_t)best[k], &mem) != BMC_OK)
+		/* One member can be the extreme of two directions: fly it once. */
+		if ((k > 0 && best[k] == best[0]) || (k > 1 && best[k] == best[1]) ||
+		    (k > 2 && best[k] == best[2]))
 			continue;
 		if (pert != NULL)
-			bmc_wind_pert_draw(pert, j->spec.seed, (uint64_t)best[k]);
-		if (bmc_flight_run(&j->spec.setup, &mem, pert, ws, &res, t->ext_track[k], &cause) ==
-		    BMC_OK)
+			bmc_wind_pert_draw(pert, bmc_ensemble_wind_seed(j->spec.seed), (uint64_t)best[k]);
+		if (bmc_flight_run(&j->spec.setup, &t->members[best[k]].draw, pert, ws, &res,
+				   t->ext_track[k], &cause) == BMC_OK)
 			t->ext_member[k] = best[k];
 		free(cause);
 		cause = NULL;
 	}
 	bmc_wind_pert_free(pert);
+}
+
+/* The ensemble in batches: member i flies its own draws and wind stream i, as in one run, and each
+ * finished batch is published to the main thread through job.published (release). */
+static int
+run_batches(struct bmc_tui *t, char **cause)
+{
+	struct bmc_tui_job *j = &t->job;
+	struct bmc_ensemble_spec b;
+	struct bmc_member *draws = NULL;
+	uint64_t *widx = NULL;
+	bmc_sampler *smp = NULL;
+	double u[BMC_DIM_COUNT];
+	int n = j->spec.members, lo, hi, batch, rc = BMC_OK, failed, landed = 0, nfail = 0;
+
+	draws = malloc((size_t)n * sizeof *draws);
+	widx = malloc((size_t)n * sizeof *widx);
+	smp = bmc_sampler_alloc(j->spec.sampling, j->spec.seed);
+	if (draws == NULL || widx == NULL || smp == NULL ||
+	    bmc_sampler_reserve(smp, (uint64_t)n) != BMC_OK) {
+		bmc_cause_set(cause, "out of memory for the draws of %d members.", n);
+		rc = BMC_ENOMEM;
+		goto out;
+	}
+	for (lo = 0; lo < n; lo++) {
+		bmc_sampler_uniforms(smp, (uint64_t)lo, u);
+		bmc_ensemble_draw_from_uniforms(&j->spec, u, &draws[lo]);
+		widx[lo] = (uint64_t)lo;
+	}
+	/* About 40 redraws over a run, at least a few chunks per thread each. */
+	batch = n / 40;
+	if (batch < 256)
+		batch = 256;
+	for (lo = 0; lo < n && rc == BMC_OK; lo = hi) {
+		char *c = NULL;
+
+		hi = lo + batch < n ? lo + batch : n;
+		b = j->spec;
+		b.members = hi - lo;
+		b.draws = draws + lo;
+		b.wind_index = widx + lo;
+		j->batch_base = lo;
+		rc = bmc_ensemble_run(&b, t->members + lo, &failed, &c);
+		if (rc == BMC_EFAIL && failed == hi - lo)
+			rc = BMC_OK; /* a batch where every member failed: the run goes on */
+		if (rc == BMC_OK) {
+			nfail += failed;
+			landed += hi - lo - failed;
+			if (c != NULL && *cause == NULL) {
+				*cause = c;
+				c = NULL;
+			}
+			atomic_store_explicit(&j->published, hi, memory_order_release);
+			atomic_store_explicit(&j->done, hi, memory_order_relaxed);
+		} else if (*cause == NULL) {
+			*cause = c;
+			c = NULL;
+		}
+		free(c);
+	}
+	t->failed = nfail;
+	if (rc == BMC_OK && landed == 0) {
+		rc = BMC_EFAIL;
+		if (*cause == NULL)
+			bmc_cause_set(cause, "no member of the ensemble landed.");
+	}
+out:
+	bmc_sampler_free(smp);
+	free(draws);
+	free(widx);
+	return rc;
 }
 
 /* The worker: the deterministic flight, then the ensemble or the sensitivity study. */
@@ -188,14 +296,14 @@ job_main(void *arg)
 {
 	struct bmc_tui *t = arg;
 	struct bmc_tui_job *j = &t->job;
-	struct bmc_member mem;
 	bmc_flight_ws *ws;
 	char *cause = NULL;
 	int rc;
 
 	ws = bmc_flight_ws_alloc();
 	if (ws == NULL) {
-		j->status = BMC_ENOMEM;
+		bmc_cause_set(&cause, "out of memory for the flight workspace.");
+		rc = BMC_ENOMEM;
 		goto out;
 	}
 	j->spec.setup.mission = &j->mission;
@@ -206,31 +314,51 @@ job_main(void *arg)
 	j->spec.progress = job_progress;
 	j->spec.progress_user = j;
 
-	bmc_member_nominal(&j->mission, &mem);
 	if (j->kind == BMC_JOB_RUN) {
 		bmc_track_clear(t->det_track);
-		rc = bmc_flight_run(&j->spec.setup, &mem, NULL, ws, &t->det, t->det_track, &cause);
+		rc = bmc_ensemble_deterministic(&j->spec.setup, &t->det, t->det_track, &cause);
 		t->det_ok = rc == BMC_OK;
 		atomic_store_explicit(&j->det_ready, 1, memory_order_release);
 		if (rc != BMC_OK)
-			goto fail;
-		rc = bmc_ensemble_run(&j->spec, t->members, &t->failed, &cause);
+			goto out;
+		j->spec.have_det = 1;
+		j->spec.det_lat = t->det.landing_lat;
+		j->spec.det_lon = t->det.landing_lon;
+		rc = run_batches(t, &cause);
 		if (rc == BMC_OK)
 			fly_extremes(t, ws);
-		j->status = rc;
+	} else if (j->kind == BMC_JOB_SCAN) {
+		struct bmc_scan_spec ss;
+
+		memset(&ss, 0, sizeof ss);
+		ss.mission = &j->mission;
+		ss.weather = j->wx;
+		ss.zones = t->zones;
+		ss.t_from = t->scan_from;
+		ss.t_to = t->scan_to;
+		ss.step_s = t->scan_every_h * 3600.0;
+		ss.members = t->scan_members;
+		ss.overflight_sample = 0;
+		ss.threads = j->spec.threads;
+		ss.cancel = &j->cancel;
+		ss.progress = job_progress;
+		ss.progress_user = j;
+		rc = bmc_scan_run(&ss, &t->scan, &cause);
 	} else {
 		struct bmc_flight_result det;
 
-		rc = bmc_flight_run(&j->spec.setup, &mem, NULL, ws, &det, NULL, &cause);
-		if (rc == BMC_OK)
+		rc = bmc_ensemble_deterministic(&j->spec.setup, &det, NULL, &cause);
+		if (rc == BMC_OK) {
+			j->spec.have_det = 1;
+			j->spec.det_lat = det.landing_lat;
+			j->spec.det_lon = det.landing_lon;
 			rc = bmc_sensitivity_run(&j->spec, det.landing_lat, det.landing_lon, &t->sens,
 						 &cause);
-		j->status = rc;
+		}
 	}
-fail:
+out:
 	j->status = rc;
 	j->cause = cause;
-out:
 	bmc_flight_ws_free(ws);
 	atomic_store_explicit(&j->finished, 1, memory_order_release);
 	return NULL;
@@ -242,7 +370,7 @@ job_start(struct bmc_tui *t, int kind)
 {
 	struct bmc_tui_job *j = &t->job;
 	sigset_t block, old;
-	int i, n, rc;
+	int n, rc;
 
 	if (t->thread_live) {
 		bmc_tui_message(t, BMC_ROLE_ERROR, "A job is running: press c to cancel it first.");
@@ -275,8 +403,6 @@ job_start(struct bmc_tui *t, int kind)
 	j->t0 = bmc_tui_now();
 	atomic_store(&j->total, kind == BMC_JOB_RUN ? n : 0);
 	if (kind == BMC_JOB_RUN) {
-		for (i = 0; i < n; i++)
-			__atomic_store_n(&t->members[i].end, -1, __ATOMIC_RELAXED);
 		t->nmembers = n;
 		t->nland = 0;
 		t->st_ok = 0;
@@ -285,6 +411,19 @@ job_start(struct bmc_tui *t, int kind)
 		t->det_ok = 0;
 		t->run_gen = t->gen;
 		t->run_cancelled = 0;
+	} else if (kind == BMC_JOB_SCAN) {
+		int rows = bmc_scan_count(t->scan_from, t->scan_to, t->scan_every_h * 3600.0);
+
+		if (rows < 1) {
+			bmc_tui_message(t, BMC_ROLE_ERROR, "The scan window is empty: set scan.from, "
+					"scan.to and scan.every (hours > 0) with ':'.");
+			return;
+		}
+		bmc_scan_clear(&t->scan);
+		t->have_scan = 0;
+		t->scan_gen = t->gen;
+		t->scan_sel = t->scan_top = 0;
+		atomic_store(&j->total, rows);
 	} else {
 		t->sens_ok = 0;
 		t->have_sens = 0;
@@ -303,37 +442,47 @@ job_start(struct bmc_tui *t, int kind)
 		return;
 	}
 	t->thread_live = 1;
-	bmc_tui_message(t, BMC_ROLE_NORMAL, kind == BMC_JOB_RUN ? "Running %d members..." :
-			"Running the sensitivity study (%d members per row)...", n);
+	if (kind == BMC_JOB_SCAN)
+		bmc_tui_message(t, BMC_ROLE_NORMAL, "Scanning %d launch times...",
+				atomic_load(&j->total));
+	else
+		bmc_tui_message(t, BMC_ROLE_NORMAL, kind == BMC_JOB_RUN ? "Running %d members..." :
+				"Running the sensitivity study (%d members per row)...", n);
 }
 
-/* Copies the members written so far into t->land and recomputes the statistics. */
+/* Copies the landed members published so far (all of them once joined) into t->land and
+ * recomputes the statistics. */
 static void
 collect_landed(struct bmc_tui *t, int final)
 {
-	int i, n = 0;
+	int i, n = 0, upto;
 
 	if (t->members == NULL)
 		return;
 	if (!final && !atomic_load_explicit(&t->job.det_ready, memory_order_acquire))
 		return;
-	for (i = 0; i < t->nmembers; i++) {
-		int end = final ? t->members[i].end
-				: __atomic_load_n(&t->members[i].end, __ATOMIC_ACQUIRE);
-
-		if (end != BMC_END_LANDED)
+	/* A cancelled batch leaves half-written slots: only published members count. */
+	upto = atomic_load_explicit(&t->job.published, memory_order_acquire);
+	if (upto > t->nmembers)
+		upto = t->nmembers;
+	for (i = 0; i < upto; i++) {
+		if (t->members[i].end != BMC_END_LANDED || !isfinite(t->members[i].landing_lat) ||
+		    !isfinite(t->members[i].landing_lon))
 			continue;
-		t->land[n] = t->members[i];
-		if (!isfinite(t->land[n].landing_lat) || !isfinite(t->land[n].landing_lon) ||
-		    fabs(t->land[n].landing_lat) > 90.0)
-			continue;
-		n++;
+		t->land[n++] = t->members[i];
 	}
 	t->nland = n;
+	/* The statistics count the failed members too, so they take every published slot. */
 	t->st_ok = t->det_ok && n > 0 &&
-		   bmc_stats_compute(t->land, n, t->det.landing_lat, t->det.landing_lon, t->wx,
+		   bmc_stats_compute(t->members, upto, t->det.landing_lat, t->det.landing_lon, t->wx,
 				     &t->st) == BMC_OK;
 	t->st_time = bmc_tui_now();
+	t->risk_ok = 0;
+	if (final && t->st_ok && t->zones != NULL && t->risk != NULL && bmc_zones_count(t->zones) > 0) {
+		bmc_zones_risk(t->zones, t->members, upto, t->det.landing_lat, t->det.landing_lon,
+			       t->det_track, t->risk);
+		t->risk_ok = 1;
+	}
 }
 
 /* Joins a finished worker and adopts its results. */
@@ -346,6 +495,24 @@ job_reap(struct bmc_tui *t)
 	pthread_join(t->thread, NULL);
 	t->thread_live = 0;
 	el = bmc_tui_now() - j->t0;
+	/* Keep what the results came from; the next job reuses j. */
+	if (j->kind == BMC_JOB_RUN) {
+		t->run_mission = j->mission;
+		t->run_env = j->env;
+		t->run_spec = j->spec;
+		t->run_spec.setup.mission = &t->run_mission;
+		t->run_spec.setup.envelope = &t->run_env;
+	} else {
+		t->sens_mission = j->mission;
+		t->sens_env = j->env;
+		t->sens_spec = j->spec;
+		t->sens_spec.setup.mission = &t->sens_mission;
+		t->sens_spec.setup.envelope = &t->sens_env;
+	}
+	t->run_spec.setup.cancel = t->sens_spec.setup.cancel = NULL;
+	t->run_spec.progress = t->sens_spec.progress = NULL;
+	t->run_spec.draws = NULL;
+	t->run_spec.wind_index = NULL;
 	if (j->kind == BMC_JOB_RUN) {
 		collect_landed(t, 1);
 		t->have_run = t->det_ok;
@@ -362,6 +529,15 @@ job_reap(struct bmc_tui *t)
 			bmc_tui_message(t, BMC_ROLE_ERROR, "%s",
 					j->cause != NULL ? j->cause : "The run failed.");
 		}
+	} else if (j->kind == BMC_JOB_SCAN) {
+		t->have_scan = j->status == BMC_OK;
+		if (j->status == BMC_OK)
+			bmc_tui_message(t, BMC_ROLE_OK, "Scan done: %d of %d launch times pass, in %.1f s%s%s",
+					t->scan.passed, t->scan.nrows, el,
+					t->scan.warning[0] != '\0' ? "; " : ".", t->scan.warning);
+		else
+			bmc_tui_message(t, j->status == BMC_ECANCEL ? BMC_ROLE_STALE : BMC_ROLE_ERROR,
+					"%s", j->cause != NULL ? j->cause : "The scan failed.");
 	} else {
 		t->sens_elapsed = el;
 		t->sens_ok = t->have_sens = j->status == BMC_OK;
@@ -447,16 +623,19 @@ draw_title(struct bmc_tui *t)
 	x = 11;
 	for (i = 0; i < bmc_tui_npanels && x < COLS; i++) {
 		char lab[32];
-		int n = snprintf(lab, sizeof lab, " %d %s ", bmc_tui_panels[i].key - '0',
-				 bmc_tui_panels[i].name);
+		/* Short tab names on narrow terminals. */
+		int n = snprintf(lab, sizeof lab, " %d %.*s ", bmc_tui_panels[i].key - '0',
+				 COLS < 100 ? 6 : 20, bmc_tui_panels[i].name);
 
 		bmc_tui_put(0, x, COLS - x, i == t->view ? BMC_ROLE_TAB_ACTIVE : BMC_ROLE_TAB, "%s", lab);
 		x += n;
 	}
 	if (slash != NULL)
 		name = slash + 1;
-	if (x + 2 < COLS && COLS - x > 12)
-		bmc_tui_put(0, x + 1, COLS - x - 1, BMC_ROLE_TITLE, " %s", name);
+	if (x + 10 + (int)strlen(name) < COLS)
+		bmc_tui_put(0, x + 1, COLS - x - 9, BMC_ROLE_TITLE, " %s", name);
+	if (bmc_tui_run_stale(t) || bmc_tui_sens_stale(t))
+		bmc_tui_put(0, COLS - 7, 7, BMC_ROLE_STALE, " STALE ");
 }
 
 /* Draws every part of the screen once; one doupdate() per loop turn. */
@@ -520,6 +699,9 @@ handle_key(struct bmc_tui *t, int ch)
 	case 'Q':
 		return BMC_TUI_QUIT;
 	case 'r':
+		if (bmc_tui_panels[t->view].key_fn != NULL &&
+		    (flags = bmc_tui_panels[t->view].key_fn(t, ch)) != 0)
+			return flags;
 		return BMC_TUI_RERUN;
 	case 'S':
 		return BMC_TUI_SENS;
@@ -538,9 +720,14 @@ handle_key(struct bmc_tui *t, int ch)
 		return BMC_TUI_REDRAW;
 	case 'e':
 	case 'p':
+	case ':':
 		for (i = 0; i < bmc_tui_npanels; i++)
 			if (bmc_tui_panels[i].key_fn == bmc_tui_form_key)
 				t->view = i;
+		/* ':' opens the "section.key=value" line from any view. */
+		return ch == ':' ? bmc_tui_form_key(t, ch) : BMC_TUI_REDRAW;
+	case 'w':
+		bmc_tui_write_report(t);
 		return BMC_TUI_REDRAW;
 	case 12: /* ^L */
 		clearok(curscr, TRUE);
@@ -593,21 +780,23 @@ bmc_cmd_tui(int argc, char **argv)
 	}
 	if (common.json)
 		return usage_error("--json is for the batch commands; the planner draws on the terminal.");
-	if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
-		fprintf(stderr, "balloonmc: the planner needs a terminal, but %s not one. Use the batch "
-			"commands instead: balloonmc run, fly, design, sensitivity or scan "
-			"(balloonmc --help, balloonmc(1)).\n",
-			!isatty(STDIN_FILENO) ? "standard input is" : "standard output is");
-		return 2;
-	}
 	t = calloc(1, sizeof *t);
 	if (t == NULL) {
 		fprintf(stderr, "balloonmc: out of memory.\n");
 		return 1;
 	}
+	/* Bad input first (it is the more useful message), then the terminal. */
 	if ((rc = bmc_cli_load_mission(&common, &t->mission)) != 0) {
 		free(t);
 		return rc;
+	}
+	if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
+		free(t);
+		fprintf(stderr, "balloonmc: the planner needs a terminal, but %s not one. Use the batch "
+			"commands instead: balloonmc run, fly, design, sensitivity or scan "
+			"(balloonmc --help, balloonmc(1)).\n",
+			!isatty(STDIN_FILENO) ? "standard input is" : "standard output is");
+		return 2;
 	}
 	t->mission_name = common.mission;
 	t->det_track = bmc_track_alloc();
@@ -616,6 +805,10 @@ bmc_cmd_tui(int argc, char **argv)
 		t->ext_member[k] = -1;
 	}
 	t->map.autofit = 1;
+	t->scan_from = t->mission.launch.time;
+	t->scan_to = t->mission.launch.time + 24 * 3600.0;
+	t->scan_every_h = 3;
+	t->scan_members = 0;
 	if (t->det_track == NULL || t->ext_track[BMC_TUI_EXTREMES - 1] == NULL) {
 		fprintf(stderr, "balloonmc: out of memory.\n");
 		status = 1;
@@ -685,7 +878,10 @@ bmc_cmd_tui(int argc, char **argv)
 			job_start(t, BMC_JOB_RUN);
 		if (flags & BMC_TUI_SENS)
 			job_start(t, BMC_JOB_SENS);
-		if (flags & (BMC_TUI_REDRAW | BMC_TUI_HANDLED | BMC_TUI_RERUN | BMC_TUI_SENS))
+		if (flags & BMC_TUI_SCAN)
+			job_start(t, BMC_JOB_SCAN);
+		if (flags & (BMC_TUI_REDRAW | BMC_TUI_HANDLED | BMC_TUI_RERUN | BMC_TUI_SENS |
+			     BMC_TUI_SCAN))
 			t->dirty = 1;
 	}
 	job_cancel_and_wait(t);
@@ -702,6 +898,9 @@ done:
 	for (k = 0; k < BMC_TUI_EXTREMES; k++)
 		bmc_track_free(t->ext_track[k]);
 	bmc_weather_free(t->wx);
+	bmc_zones_free(t->zones);
+	free(t->risk);
+	bmc_scan_clear(&t->scan);
 	free(t->wx_warning);
 	free(t->members);
 	free(t->land);

@@ -1,0 +1,400 @@
+/* The landing map widget: a density ramp of landing counts on a lat/lon window, land/sea shading
+ * from the weather's land mask, the launch site, the deterministic and mean landings, the 1/2/3-sigma
+ * ellipses, axes in degrees and a scale bar in km. Zoom and pan change the window. */
+#include "config.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "balloonmc/constants.h"
+#include "balloonmc/geo.h"
+#include "tui.h"
+
+static const char ramp[] = " .:-=+*#%@";
+#define RAMP_N ((int)sizeof ramp - 2) /* levels above blank */
+
+/* km per degree of latitude and of longitude at lat. */
+#define KM_PER_DEG_LAT 110.57
+static double
+km_per_deg_lon(double lat)
+{
+	double c = cos(lat * BMC_PI / 180.0);
+
+	return 111.32 * (c > 0.05 ? c : 0.05);
+}
+
+/* A terminal cell is about twice as tall as it is wide: a row spans twice the km of a column. */
+static double
+span_lat_for(double clat, double span_lon, int h, int w)
+{
+	double km_col = span_lon * km_per_deg_lon(clat) / w;
+
+	return 2.0 * km_col * h / KM_PER_DEG_LAT;
+}
+
+static void
+extend(double *lo, double *hi, double v)
+{
+	if (!isfinite(v))
+		return;
+	if (v < *lo)
+		*lo = v;
+	if (v > *hi)
+		*hi = v;
+}
+
+/* The window that fits the launch, the deterministic landing and the members (autofit), or the
+ * operator's centre and zoom. */
+void
+bmc_tui_map_window(struct bmc_tui *t, int h, int w, struct bmc_tui_mapgeom *g)
+{
+	double la0 = t->mission.launch.latitude, la1 = la0;
+	double lo0 = t->mission.launch.longitude, lo1 = lo0;
+	double slat, slon, clat, clon;
+
+	if (h < 1)
+		h = 1;
+	if (w < 1)
+		w = 1;
+	if (t->map.autofit) {
+		if (bmc_tui_det_visible(t)) {
+			extend(&la0, &la1, t->det.landing_lat);
+			extend(&lo0, &lo1, t->det.landing_lon);
+		}
+		if (t->st_ok && t->nland > 0) {
+			extend(&la0, &la1, t->st.lat_min);
+			extend(&la0, &la1, t->st.lat_max);
+			extend(&lo0, &lo1, t->st.lon_min);
+			extend(&lo0, &lo1, t->st.lon_max);
+		}
+		clat = 0.5 * (la0 + la1);
+		clon = 0.5 * (lo0 + lo1);
+		slon = (lo1 - lo0) * 1.15;
+		slat = (la1 - la0) * 1.15;
+		if (slon < 0.2)
+			slon = 0.2;
+		/* Widen whichever span is short of the cell aspect. */
+		if (span_lat_for(clat, slon, h, w) < slat)
+			slon = slat / span_lat_for(clat, 1.0, h, w);
+		t->map.clat = clat;
+		t->map.clon = clon;
+		t->map.span_lon = slon;
+	}
+	clat = t->map.clat;
+	clon = t->map.clon;
+	slon = t->map.span_lon;
+	slat = span_lat_for(clat, slon, h, w);
+	g->lat_min = clat - 0.5 * slat;
+	g->lat_max = clat + 0.5 * slat;
+	g->lon_min = clon - 0.5 * slon;
+	g->lon_max = clon + 0.5 * slon;
+	g->h = h;
+	g->w = w;
+}
+
+/* The cell of (lat, lon), or -1 when outside. */
+static int
+cell_of(const struct bmc_tui_mapgeom *g, double lat, double lon, int *row, int *col)
+{
+	double fr, fc;
+
+	if (!isfinite(lat) || !isfinite(lon))
+		return -1;
+	fr = (g->lat_max - lat) / (g->lat_max - g->lat_min) * g->h;
+	fc = (lon - g->lon_min) / (g->lon_max - g->lon_min) * g->w;
+	if (fr < 0 || fc < 0 || fr >= g->h || fc >= g->w)
+		return -1;
+	*row = (int)fr;
+	*col = (int)fc;
+	return 0;
+}
+
+static void
+mark(const struct bmc_tui_mapgeom *g, double lat, double lon, int role, char c)
+{
+	int r, k;
+
+	if (cell_of(g, lat, lon, &r, &k) == 0)
+		bmc_tui_put(g->y + r, g->x + k, 1, role, "%c", c);
+}
+
+/* A mark that leaves cells holding landings to the density ramp. */
+static void
+mark_empty(const struct bmc_tui_mapgeom *g, const int *count, double lat, double lon, int role,
+	   char c)
+{
+	int r, k;
+
+	if (cell_of(g, lat, lon, &r, &k) == 0 && count[r * g->w + k] == 0)
+		bmc_tui_put(g->y + r, g->x + k, 1, role, "%c", c);
+}
+
+/* Ellipse k (1..3 sigma) around the mean, in the local east/north plane. */
+static void
+draw_ellipse(struct bmc_tui *t, const struct bmc_tui_mapgeom *g, const int *count, int k)
+{
+	const struct bmc_ellipse *e = &t->st.ellipse[k];
+	double az = e->azimuth_deg * BMC_PI / 180.0;
+	int i, n = 180;
+
+	if (!(e->semi_major_km > 0) || !isfinite(e->semi_major_km))
+		return;
+	for (i = 0; i < n; i++) {
+		double p = 2 * BMC_PI * i / n;
+		double a = e->semi_major_km * cos(p), b = e->semi_minor_km * sin(p);
+		/* Major axis along the azimuth (clockwise from north). */
+		double east = a * sin(az) + b * cos(az), north = a * cos(az) - b * sin(az);
+		double lat, lon;
+
+		bmc_geo_from_enu(t->st.mean_lat, t->st.mean_lon, east * 1000.0, north * 1000.0, &lat,
+				 &lon);
+		mark_empty(g, count, lat, lon, BMC_ROLE_ELLIPSE, (char)('1' + k));
+	}
+}
+
+/* The outlines of the mission's risk zones, sampled finer than a cell. */
+static void
+draw_zones(struct bmc_tui *t, const struct bmc_tui_mapgeom *g, const int *count)
+{
+	double cell = fmin((g->lat_max - g->lat_min) / g->h, (g->lon_max - g->lon_min) / g->w);
+	int nz = t->zones != NULL ? bmc_zones_count(t->zones) : 0, z, ring, i, j;
+
+	for (z = 0; z < nz; z++) {
+		for (ring = 0; ring < bmc_zones_ring_count(t->zones, z); ring++) {
+			const double *lat, *lon;
+			int n;
+
+			bmc_zones_ring(t->zones, z, ring, &lat, &lon, &n);
+			for (i = 1; i < n; i++) {
+				double d = fmax(fabs(lat[i] - lat[i - 1]), fabs(lon[i] - lon[i - 1]));
+				int steps = d > 0 ? (int)(2 * d / cell) + 1 : 1;
+
+				if (steps > 4000)
+					steps = 4000;
+				for (j = 0; j <= steps; j++)
+					mark_empty(g, count, lat[i - 1] + (lat[i] - lat[i - 1]) * j / steps,
+						   lon[i - 1] + (lon[i] - lon[i - 1]) * j / steps,
+						   BMC_ROLE_ZONE, 'x');
+			}
+		}
+	}
+}
+
+static int
+decimals_for(double span)
+{
+	if (span < 0.05)
+		return 3;
+	if (span < 2)
+		return 2;
+	return 1;
+}
+
+/* The axes: latitude labels on the left of g (8 columns), longitude ticks and labels below it. */
+static void
+draw_axes(const struct bmc_tui_mapgeom *g)
+{
+	int i, dec = decimals_for(g->lat_max - g->lat_min), step;
+	int ldec = decimals_for(g->lon_max - g->lon_min);
+
+	step = g->h >= 12 ? 4 : 3;
+	for (i = 0; i < g->h; i++) {
+		bmc_tui_put(g->y + i, g->x - 1, 1, BMC_ROLE_AXIS, "|");
+		if (i % step == 0 || i == g->h - 1) {
+			double lat = g->lat_max - (i + 0.5) * (g->lat_max - g->lat_min) / g->h;
+
+			if (i == g->h - 1 && i % step != 0 && i % step < 2)
+				continue;
+			bmc_tui_put(g->y + i, g->x - 8, 7, BMC_ROLE_AXIS, "%6.*f%c", dec, fabs(lat),
+				    lat >= 0 ? 'N' : 'S');
+		}
+	}
+	bmc_tui_put(g->y + g->h, g->x - 1, 1, BMC_ROLE_AXIS, "+");
+	for (i = 0; i < g->w; i++)
+		bmc_tui_put(g->y + g->h, g->x + i, 1, BMC_ROLE_AXIS, "-");
+	step = ldec >= 3 ? 13 : 11;
+	for (i = 0; i + 8 <= g->w; i += step) {
+		double lon = g->lon_min + (i + 0.5) * (g->lon_max - g->lon_min) / g->w;
+		double wl = lon > 180.0 ? lon - 360.0 : lon;
+
+		bmc_tui_put(g->y + g->h, g->x + i, 1, BMC_ROLE_AXIS, "+");
+		bmc_tui_put(g->y + g->h + 1, g->x + i, step - 1, BMC_ROLE_AXIS, "%.*f%c", ldec, fabs(wl),
+			    wl >= 0 ? 'E' : 'W');
+	}
+}
+
+/* A round distance near a quarter of the width, drawn as |=====| N km at (y, x). */
+static void
+draw_scale(const struct bmc_tui_mapgeom *g, int y, int x, int w)
+{
+	double km_col = (g->lon_max - g->lon_min) * km_per_deg_lon(0.5 * (g->lat_min + g->lat_max)) /
+			g->w;
+	double target = km_col * g->w / 4.0, p, nice;
+	int cols, i;
+
+	if (!(km_col > 0))
+		return;
+	p = pow(10.0, floor(log10(target)));
+	nice = target >= 5 * p ? 5 * p : target >= 2 * p ? 2 * p : p;
+	cols = (int)(nice / km_col + 0.5);
+	if (cols < 2 || cols + 12 > w)
+		return;
+	bmc_tui_put(y, x, 1, BMC_ROLE_LABEL, "|");
+	for (i = 1; i < cols; i++)
+		bmc_tui_put(y, x + i, 1, BMC_ROLE_LABEL, "=");
+	bmc_tui_put(y, x + cols, 12, BMC_ROLE_LABEL, "| %g km", nice);
+}
+
+/* Which role draws a density level. */
+static int
+level_role(int lev)
+{
+	if (lev <= 3)
+		return BMC_ROLE_DENSITY_LOW;
+	if (lev <= 6)
+		return BMC_ROLE_DENSITY_MID;
+	return BMC_ROLE_DENSITY_HIGH;
+}
+
+void
+bmc_tui_map_draw(struct bmc_tui *t, const struct bmc_tui_mapgeom *g)
+{
+	struct bmc_density d;
+	int *count, r, c, k;
+	int det_ready = bmc_tui_det_visible(t);
+
+	count = calloc((size_t)g->h * (size_t)g->w, sizeof *count);
+	if (count == NULL)
+		return;
+	memset(&d, 0, sizeof d);
+	d.nlat = g->h;
+	d.nlon = g->w;
+	d.lat_min = g->lat_min;
+	d.lat_max = g->lat_max;
+	d.lon_min = g->lon_min;
+	d.lon_max = g->lon_max;
+	d.count = count;
+	if (t->nland > 0)
+		bmc_stats_density(t->land, t->nland, &d);
+	for (r = 0; r < g->h; r++) {
+		double lat = g->lat_max - (r + 0.5) * (g->lat_max - g->lat_min) / g->h;
+
+		move(g->y + r, g->x);
+		for (c = 0; c < g->w; c++) {
+			double lon = g->lon_min + (c + 0.5) * (g->lon_max - g->lon_min) / g->w;
+			int n = count[r * g->w + c];
+
+			if (n > 0 && d.max_count > 0) {
+				/* sqrt stretch so single landings stay visible next to the peak */
+				int lev = 1 + (int)((RAMP_N - 1) * sqrt((double)n / d.max_count) + 0.5);
+
+				if (lev > RAMP_N)
+					lev = RAMP_N;
+				if (n == d.max_count)
+					lev = RAMP_N;
+				attrset(bmc_tui_attr(level_role(lev)));
+				addch((chtype)(unsigned char)ramp[lev]);
+			} else {
+				double gm, lf = -1;
+
+				if (t->wx != NULL)
+					bmc_weather_ground(t->wx, lat, lon, &gm, &lf);
+				if (lf >= 0.5) {
+					attrset(bmc_tui_attr(BMC_ROLE_LAND));
+					addch('\'');
+				} else {
+					attrset(bmc_tui_attr(BMC_ROLE_SEA));
+					addch(' ');
+				}
+			}
+		}
+	}
+	attrset(A_NORMAL);
+	draw_zones(t, g, count);
+	if (t->st_ok)
+		for (k = 2; k >= 0; k--)
+			draw_ellipse(t, g, count, k);
+	free(count);
+	mark(g, t->mission.launch.latitude, t->mission.launch.longitude, BMC_ROLE_LAUNCH, 'L');
+	if (det_ready)
+		mark(g, t->det.landing_lat, t->det.landing_lon, BMC_ROLE_DETERMINISTIC, 'D');
+	if (t->st_ok)
+		mark(g, t->st.mean_lat, t->st.mean_lon, BMC_ROLE_MEAN, 'M');
+	draw_axes(g);
+}
+
+/* The legend line under the longitude labels: markers, ramp and scale. */
+void
+bmc_tui_map_legend(struct bmc_tui *t, const struct bmc_tui_mapgeom *g, int y, int x, int w)
+{
+	int used;
+
+	(void)t;
+	used = w >= 100 ? 57 : w >= 60 ? 46 : 26;
+	if (w >= 100)
+		bmc_tui_put(y, x, w, BMC_ROLE_NORMAL, "L launch D det M mean 123 sigma x zone ' land \"%s\"",
+			    ramp + 1);
+	else if (w >= 60)
+		bmc_tui_put(y, x, w, BMC_ROLE_NORMAL, "L launch D det M mean 123 sigma x zone ' land");
+	else
+		bmc_tui_put(y, x, w, BMC_ROLE_NORMAL, "L launch D det M mean 123sg");
+	draw_scale(g, y, x + used + 1, w - used - 1);
+}
+
+int
+bmc_tui_map_key(struct bmc_tui *t, int ch)
+{
+	double f = 0;
+
+	switch (ch) {
+	case '+':
+	case '=':
+	case 'z':
+		f = 1 / 1.5;
+		break;
+	case '-':
+	case '_':
+	case 'Z':
+		f = 1.5;
+		break;
+	case '0':
+	case 'f':
+		t->map.autofit = 1;
+		return BMC_TUI_REDRAW;
+	case KEY_LEFT:
+	case 'h':
+		t->map.autofit = 0;
+		t->map.clon -= 0.2 * t->map.span_lon;
+		return BMC_TUI_REDRAW;
+	case KEY_RIGHT:
+	case 'l':
+		t->map.autofit = 0;
+		t->map.clon += 0.2 * t->map.span_lon;
+		return BMC_TUI_REDRAW;
+	case KEY_UP:
+	case 'k':
+		t->map.autofit = 0;
+		t->map.clat += 0.1 * t->map.span_lon;
+		if (t->map.clat > 89)
+			t->map.clat = 89;
+		return BMC_TUI_REDRAW;
+	case KEY_DOWN:
+	case 'j':
+		t->map.autofit = 0;
+		t->map.clat -= 0.1 * t->map.span_lon;
+		if (t->map.clat < -89)
+			t->map.clat = -89;
+		return BMC_TUI_REDRAW;
+	default:
+		return 0;
+	}
+	t->map.autofit = 0;
+	t->map.span_lon *= f;
+	if (t->map.span_lon < 0.002)
+		t->map.span_lon = 0.002;
+	if (t->map.span_lon > 360)
+		t->map.span_lon = 360;
+	return BMC_TUI_REDRAW;
+}

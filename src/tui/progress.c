@@ -36,13 +36,15 @@ bmc_tui_progress_draw(struct bmc_tui *t, int y, int w)
 		int barw, fill, i;
 
 		format_eta(rate > 0 ? (total - done) / rate : -1, eta, sizeof eta);
-		snprintf(text, sizeof text, " %d/%d members  %.0f/s  %s left%s", done, total, rate, eta,
+		snprintf(text, sizeof text, " %d/%d %s  %.*f/s  %s left%s", done, total,
+			 t->job.kind == BMC_JOB_SCAN ? "launches" : "members", rate < 10 ? 1 : 0, rate, eta,
 			 t->job.cancel ? "  cancelling" : "");
 		barw = w - (int)strlen(text) - 14;
 		if (barw > 40)
 			barw = 40;
 		bmc_tui_put(y, 0, w, BMC_ROLE_STATUS, "%s",
-			    t->job.kind == BMC_JOB_RUN ? " Running " : " Sensitiv ");
+			    t->job.kind == BMC_JOB_RUN ? " Running " :
+			    t->job.kind == BMC_JOB_SCAN ? " Scanning " : " Sensitiv ");
 		x = 10;
 		if (barw >= 5) {
 			fill = total > 0 ? (int)((double)barw * done / total) : 0;
@@ -61,13 +63,6 @@ bmc_tui_progress_draw(struct bmc_tui *t, int y, int w)
 											  : t->msg_role;
 
 		bmc_tui_put(y, 0, w, role, " %s", t->msg);
-		x = (int)strlen(t->msg) + 2;
-	}
-	if (bmc_tui_run_stale(t) || bmc_tui_sens_stale(t)) {
-		const char *s = " STALE: parameters changed, r reruns ";
-
-		if (x + (int)strlen(s) < w)
-			bmc_tui_put(y, w - (int)strlen(s), (int)strlen(s), BMC_ROLE_STALE, "%s", s);
 	}
 }
 
@@ -75,7 +70,13 @@ void
 bmc_tui_keys_draw(struct bmc_tui *t, int y, int w)
 {
 	const char *keys;
+	int n = (int)strlen(t->msg);
 
+	/* A long error goes on over the key line, so the whole sentence is read. */
+	if (t->msg_role == BMC_ROLE_ERROR && n > w - 1) {
+		bmc_tui_put(y, 0, w, BMC_ROLE_ERROR, " %s", t->msg + (w - 1));
+		return;
+	}
 	if (t->form.editing)
 		keys = " Enter accept  Esc cancel  Backspace delete  ^U clear";
 	else if (w >= 100)

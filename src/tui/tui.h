@@ -12,9 +12,11 @@
 #include "balloonmc/envelope.h"
 #include "balloonmc/flight.h"
 #include "balloonmc/mission.h"
+#include "balloonmc/scan.h"
 #include "balloonmc/sensitivity.h"
 #include "balloonmc/stats.h"
 #include "balloonmc/weather.h"
+#include "balloonmc/zones.h"
 
 /* Bit flags a panel's key handler returns (htop's HANDLED | REDRAW | ...). */
 #define BMC_TUI_HANDLED 0x01
@@ -22,6 +24,7 @@
 #define BMC_TUI_RERUN 0x04
 #define BMC_TUI_QUIT 0x08
 #define BMC_TUI_SENS 0x10
+#define BMC_TUI_SCAN 0x20
 
 /* Semantic colour roles (colors.c maps them to attributes; monochrome has its own table). */
 enum bmc_tui_role {
@@ -73,7 +76,7 @@ struct bmc_tui_rect {
 };
 
 /* What the background thread is doing. */
-enum bmc_tui_job_kind { BMC_JOB_NONE, BMC_JOB_RUN, BMC_JOB_SENS };
+enum bmc_tui_job_kind { BMC_JOB_NONE, BMC_JOB_RUN, BMC_JOB_SENS, BMC_JOB_SCAN };
 
 /* The worker's inputs (a snapshot) and its progress. Only atomics are shared while it runs. */
 struct bmc_tui_job {
@@ -83,6 +86,8 @@ struct bmc_tui_job {
 	const bmc_weather *wx;
 	struct bmc_ensemble_spec spec;
 	atomic_int done, total;       /* progress callback's count */
+	atomic_int published;         /* members [0, published) are written (release) */
+	int batch_base;               /* first member of the batch being flown (worker only) */
 	atomic_int det_ready;         /* the deterministic flight is written (release) */
 	atomic_int finished;          /* the thread is about to exit: join it */
 	volatile int cancel;          /* set by the main thread; setup.cancel points here */
@@ -124,6 +129,10 @@ struct bmc_tui {
 	bmc_weather *wx;
 	struct bmc_mission wx_mission; /* the mission the weather was read for */
 	char *wx_warning;
+	bmc_zones *zones;             /* the mission's risk zones (may be empty) */
+	struct bmc_mission zones_mission;
+	struct bmc_zone_risk *risk;   /* per zone, for the shown run */
+	int risk_ok;
 	struct bmc_envelope env;
 	int env_ok;
 	char env_cause[512];
@@ -132,7 +141,7 @@ struct bmc_tui {
 	pthread_t thread;
 	int thread_live;
 	struct bmc_tui_job job;
-	struct bmc_member_result *members; /* job.total slots; end == -1 until written */
+	struct bmc_member_result *members; /* job.total slots, [0, job.published) readable */
 	int members_cap;
 	int nmembers;                 /* slots of the last run */
 	int failed;
@@ -144,6 +153,16 @@ struct bmc_tui {
 	int tracks_ok;
 	struct bmc_sensitivity sens;
 	int sens_ok;
+	/* The launch-window scan and its settings. */
+	struct bmc_scan scan;
+	int have_scan, scan_sel, scan_top;
+	unsigned scan_gen;
+	double scan_from, scan_to, scan_every_h;
+	int scan_members;
+	/* What the shown results were computed from (for the report writers). */
+	struct bmc_mission run_mission, sens_mission;
+	struct bmc_envelope run_env, sens_env;
+	struct bmc_ensemble_spec run_spec, sens_spec;
 	unsigned run_gen, sens_gen;   /* gen of the parameters the results came from */
 	int have_run, have_sens;
 	double run_elapsed, sens_elapsed;
@@ -174,8 +193,11 @@ double bmc_tui_now(void);
 void bmc_tui_message(struct bmc_tui *t, int role, const char *fmt, ...)
 	__attribute__((format(printf, 3, 4)));
 int bmc_tui_running(const struct bmc_tui *t);
+/* The deterministic flight may be read (the worker published it, or no run is going). */
+int bmc_tui_det_visible(struct bmc_tui *t);
 int bmc_tui_run_stale(const struct bmc_tui *t);
 int bmc_tui_sens_stale(const struct bmc_tui *t);
+int bmc_tui_scan_stale(const struct bmc_tui *t);
 /* Re-reads the weather and redesigns the envelope after an edit (main thread, no job running). */
 int bmc_tui_prepare(struct bmc_tui *t);
 
@@ -183,6 +205,8 @@ int bmc_tui_prepare(struct bmc_tui *t);
 extern const struct bmc_tui_panel bmc_tui_panels[];
 extern const int bmc_tui_npanels;
 void bmc_tui_draw_help(struct bmc_tui *t);
+/* Writes the report, CSV, KML and GeoJSON of the shown run (and the sensitivity report). */
+void bmc_tui_write_report(struct bmc_tui *t);
 
 /* map.c: the landing density map over a rectangle, with its axes and markers. */
 struct bmc_tui_mapgeom {
@@ -192,6 +216,7 @@ struct bmc_tui_mapgeom {
 void bmc_tui_map_window(struct bmc_tui *t, int h, int w, struct bmc_tui_mapgeom *g);
 void bmc_tui_map_draw(struct bmc_tui *t, const struct bmc_tui_mapgeom *g);
 int bmc_tui_map_key(struct bmc_tui *t, int ch);
+void bmc_tui_map_legend(struct bmc_tui *t, const struct bmc_tui_mapgeom *g, int y, int x, int w);
 
 /* histogram.c: a latitude histogram as horizontal bars beside the map, a longitude one below it. */
 void bmc_tui_hist_lat(struct bmc_tui *t, const struct bmc_tui_mapgeom *g, int x, int w);
@@ -200,7 +225,7 @@ void bmc_tui_hist_lon(struct bmc_tui *t, const struct bmc_tui_mapgeom *g, int y,
 /* plot.c: x-y line plots with labelled axes. */
 struct bmc_tui_series {
 	const double *x, *y;
-	int n, stride;       /* stride in doubles between points */
+	int n;
 	int role;
 	char mark;
 	const char *label;
@@ -211,10 +236,14 @@ void bmc_tui_plot(struct bmc_tui_rect r, const char *title, const char *xlabel,
 /* table.c: the sensitivity and scan tables. */
 void bmc_tui_table_sensitivity(struct bmc_tui *t, struct bmc_tui_rect r);
 void bmc_tui_table_stats(struct bmc_tui *t, struct bmc_tui_rect r);
+void bmc_tui_table_scan(struct bmc_tui *t, struct bmc_tui_rect r);
 
 /* form.c: the parameter panel. */
 void bmc_tui_form_draw(struct bmc_tui *t, struct bmc_tui_rect r);
 int bmc_tui_form_key(struct bmc_tui *t, int ch);
+/* Sets a scan setting from "scan.from", "scan.to", "scan.every" or "scan.members"; -1 if not one. */
+int bmc_tui_scan_set(struct bmc_tui *t, const char *key, const char *value);
+int bmc_tui_scan_launch(struct bmc_tui *t, const char *iso);
 void bmc_tui_form_summary(struct bmc_tui *t, struct bmc_tui_rect r);
 
 /* progress.c: the status line with the progress bar, and the key line. */

@@ -1,2 +1,165 @@
 #!/bin/sh
-exit 77
+# The planner driven in tmux as a person would: open it at 80x24, run, look at the map, the
+# histograms and the status line, run the sensitivity study, resize to 120x40, check that a key is
+# answered within 100 ms while a run is in progress, cancel, quit with q and exit status 0.
+. "$BMC_SRCDIR/tests/cli/lib.sh"
+
+# Without a terminal the planner refuses and points to the batch commands.
+expect_exit 2 "$BMC_BIN" </dev/null && expect_err "needs a terminal.*batch commands"
+expect_exit 2 "$BMC_BIN" tui -m "$MISSIONS/default.ini" </dev/null && expect_err "batch commands"
+
+if [ -z "${TMUX_BIN:-}" ]; then
+	echo "SKIP: tmux was not found by configure"
+	[ "$failures" -eq 0 ] || finish
+	exit 77
+fi
+
+SOCK="bmc-test-$$"
+tm() {
+	"$TMUX_BIN" -L "$SOCK" -f /dev/null "$@"
+}
+trap 'tm kill-server >/dev/null 2>&1; rm -rf "$T"' EXIT INT TERM
+
+screen() {
+	tm capture-pane -p -t bmc
+}
+
+# wait_for REGEX SECONDS: polls the screen until it matches.
+wait_for() {
+	i=0
+	n=$(($2 * 10))
+	while [ "$i" -lt "$n" ]; do
+		if screen | grep -Eq -- "$1"; then
+			return 0
+		fi
+		sleep 0.1
+		i=$((i + 1))
+	done
+	screen >"$T/screen.txt"
+	fail "the screen did not show '$1' within $2 s; it shows:
+$(cat "$T/screen.txt")"
+	return 1
+}
+
+# The map with its axes, both histograms and the status line.
+check_map() {
+	screen >"$T/map.txt"
+	grep -Eq '^ *[0-9]+\.[0-9]+N\|' "$T/map.txt" || fail "$1: no latitude axis labels"
+	grep -Eq '\+-----' "$T/map.txt" || fail "$1: no longitude axis line"
+	grep -Eq '[0-9]+\.[0-9]+E +[0-9]+\.[0-9]+E' "$T/map.txt" || fail "$1: no longitude labels"
+	grep -q 'lat hist' "$T/map.txt" || fail "$1: no latitude histogram"
+	grep -Eq '\|#+' "$T/map.txt" || fail "$1: the latitude histogram has no bars"
+	grep -Eq '^hist' "$T/map.txt" || fail "$1: no longitude histogram"
+	grep -Eq '[1-9][0-9]* km' "$T/map.txt" || fail "$1: no scale in km"
+	grep -Eq 'Landing map: 300 landed of 300' "$T/map.txt" || fail "$1: the map header is missing"
+	grep -Eq "$2" "$T/map.txt" || fail "$1: no status line ('$2')"
+	grep -q 'L' "$T/map.txt" || fail "$1: no launch site"
+	grep -Eq '[.:=+*#%@-]{3}' "$T/map.txt" || fail "$1: no density ramp on the map"
+}
+
+export BALLOONMC_TUI_LOG="$T/tui.log"
+tm new-session -d -s bmc -x 80 -y 24 -c "$T" \
+	"sh -c 'TERM=screen \"$BMC_BIN\" -m \"$MISSIONS/default.ini\" --set uncertainty.members=300; echo \$? > \"$T/status\"'" ||
+	{ fail "tmux could not start a session"; finish; }
+tm set-option -t bmc remain-on-exit on >/dev/null 2>&1
+
+wait_for 'Ready: press r' 20 || finish
+tm send-keys -t bmc r
+wait_for 'Done: 300 members' 60 && check_map "80x24" "Done: 300 members, 0 failed, in [0-9.]+ s"
+
+# The flight and design views draw at 80x24.
+tm send-keys -t bmc 3
+wait_for 'altitude \(km\) vs time' 5
+screen | grep -q 'rate of climb' || fail "the flight view has no rate-of-climb plot"
+tm send-keys -t bmc 4
+wait_for 'gore length' 5
+
+# The report files, written through temporary names into the current directory.
+tm send-keys -t bmc w
+if wait_for 'Wrote balloonmc-report.txt' 10; then
+	for f in balloonmc-report.txt balloonmc-members.csv balloonmc-landings.kml \
+		balloonmc-landings.geojson; do
+		[ -s "$T/$f" ] || fail "w did not write $f"
+	done
+	[ "$(grep -c . "$T/balloonmc-members.csv")" -ge 300 ] || fail "the CSV has fewer than 300 rows"
+fi
+
+# Sensitivity from the TUI.
+tm send-keys -t bmc 2 S
+if wait_for 'Sensitivity done' 120; then
+	screen >"$T/sens.txt"
+	for row in lift drag wind volume all; do
+		grep -Eq "^ $row +[0-9.-]" "$T/sens.txt" || fail "the sensitivity table has no $row row"
+	done
+	grep -Eq 'S1 +ST' "$T/sens.txt" || fail "the sensitivity table has no Sobol columns"
+fi
+
+# A larger terminal: the same parts, and the statistics at the side.
+tm resize-window -t bmc -x 120 -y 40
+tm send-keys -t bmc 1
+sleep 0.5
+wait_for 'Statistics' 5 && check_map "120x40" "Sensitivity done in [0-9.]+ s"
+grep -q 'CEP 50/95' "$T/map.txt" || fail "120x40: no statistics panel"
+screen | grep -Eq 'Sensitivity done' || true
+
+# An edit marks the results stale; a bad value gets the mission file's message.
+tm send-keys -t bmc ':' 'balloon.free_lift=abc' Enter
+wait_for 'free_lift' 5
+screen | grep -Eq 'not a number|must be' || fail "a bad free lift was not refused with a message"
+tm send-keys -t bmc ':' 'balloon.free_lift=0.12' Enter
+wait_for 'STALE' 5
+
+# Responsiveness: with a long run going, '?' brings the help overlay within 100 ms.
+tm send-keys -t bmc ':' 'uncertainty.members=100000' Enter
+wait_for 'uncertainty.members changed' 5
+tm send-keys -t bmc r
+wait_for 'Running .*members' 30
+now_ms() {
+	date +%s%N | cut -c1-13
+}
+case $(now_ms) in
+*[!0-9]*|'') echo "SKIP: no millisecond clock for the latency check" ;;
+*)
+	# tmux's own round trip: one send-keys and one capture-pane with nothing to wait for.
+	b0=$(now_ms)
+	tm send-keys -t bmc ''
+	screen >/dev/null
+	b1=$(now_ms)
+	base=$((b1 - b0))
+	t0=$(now_ms)
+	tm send-keys -t bmc '?'
+	seen=0
+	while [ $(($(now_ms) - t0)) -lt 2000 ]; do
+		if screen | grep -q 'balloonmc planner - keys'; then
+			seen=1
+			break
+		fi
+	done
+	t1=$(now_ms)
+	lat=$((t1 - t0))
+	echo "help overlay after $lat ms (tmux round trip $base ms)"
+	if [ "$seen" -ne 1 ]; then
+		fail "the help overlay did not appear while a run was in progress"
+	elif [ $((lat - base)) -gt 100 ]; then
+		fail "the help overlay took $lat ms (tmux round trip $base ms): over 100 ms"
+	fi
+	screen | grep -Eq 'Running .*members' || fail "the run was not in progress during the key check"
+	;;
+esac
+tm send-keys -t bmc Escape
+sleep 0.2
+tm send-keys -t bmc c
+wait_for 'Cancelled' 20
+
+tm send-keys -t bmc q
+i=0
+while [ ! -s "$T/status" ] && [ "$i" -lt 100 ]; do
+	sleep 0.1
+	i=$((i + 1))
+done
+if [ ! -s "$T/status" ]; then
+	fail "the planner did not quit on q"
+elif [ "$(cat "$T/status")" != 0 ]; then
+	fail "the planner exited $(cat "$T/status") on q, expected 0"
+fi
+finish
