@@ -8,6 +8,7 @@
 #include "balloonmc/json_writer.h"
 #include "balloonmc/sensitivity.h"
 #include "balloonmc/stats.h"
+#include "balloonmc/zones.h"
 
 /* What a run produced, for every view. */
 struct bmc_run_view {
@@ -19,6 +20,8 @@ struct bmc_run_view {
 	const bmc_track *track;              /* the deterministic track, may be NULL */
 	double elapsed_s;
 	int threads;
+	const bmc_zones *zones;              /* the mission's risk zones, may be NULL */
+	const struct bmc_zone_risk *zone_risk; /* bmc_zones_count(zones) rows */
 };
 
 /* Points of the n-sigma ellipse (nsigma 1..3, or 0 for the sd ellipse) of st as a closed,

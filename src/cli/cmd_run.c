@@ -14,6 +14,7 @@
 #include "balloonmc/json_writer.h"
 #include "balloonmc/stats.h"
 #include "balloonmc/writers.h"
+#include "balloonmc/zones.h"
 #include "cli.h"
 
 /* Options of run, shared with sensitivity and bench through this small parser. */
@@ -197,6 +198,8 @@ bmc_cmd_run(int argc, char **argv)
 	struct bmc_run_view view;
 	struct progress prog;
 	bmc_track *track = NULL;
+	bmc_zones *zones = NULL;
+	struct bmc_zone_risk *zone_risk = NULL;
 	char *cause = NULL;
 	int rc, failed = 0, ex = 0, tty;
 	double t0;
@@ -272,6 +275,34 @@ bmc_cmd_run(int argc, char **argv)
 	}
 	bmc_stats_compute(res, spec.members, det.landing_lat, det.landing_lon, study.weather, &st);
 	memset(&view, 0, sizeof view);
+	if (m.zones.nfiles > 0) {
+		/* Zone risks: landings from the members, overflight from a re-flown sample. */
+		if ((rc = bmc_zones_from_mission(&m, &zones, &cause)) != BMC_OK) {
+			fprintf(stderr, "balloonmc run: %s\n", cause != NULL ? cause : "bad zone file.");
+			ex = 2;
+			goto done;
+		}
+		zone_risk = calloc((size_t)bmc_zones_count(zones) + 1, sizeof *zone_risk);
+		if (zone_risk == NULL) {
+			ex = 1;
+			goto done;
+		}
+		bmc_zones_risk(zones, res, spec.members, det.landing_lat, det.landing_lon, track,
+			       zone_risk);
+		rc = bmc_zones_overflight(zones, &spec, spec.members < 100 ? spec.members : 100,
+					  zone_risk, &cause);
+		if (rc == BMC_ECANCEL || bmc_cli_interrupted) {
+			fprintf(stderr, "balloonmc run: interrupted; no output written.\n");
+			ex = 130;
+			goto done;
+		}
+		if (rc != BMC_OK) {
+			fprintf(stderr, "balloonmc run: %s\n", cause != NULL ? cause : "overflight failed.");
+			bmc_cause_free(&cause);
+		}
+		view.zones = zones;
+		view.zone_risk = zone_risk;
+	}
 	view.mission = &m;
 	view.spec = &spec;
 	view.r = res;
@@ -307,6 +338,8 @@ bmc_cmd_run(int argc, char **argv)
 done:
 	free(cause);
 	free(res);
+	free(zone_risk);
+	bmc_zones_free(zones);
 	bmc_track_free(track);
 	bmc_study_close(&study);
 	return ex;

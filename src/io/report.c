@@ -88,6 +88,26 @@ bmc_report_run_json(struct bmc_json *j, const struct bmc_run_view *v)
 	bmc_json_number(j, "elapsed_s", v->elapsed_s);
 	bmc_json_number(j, "members_per_s", v->elapsed_s > 0.0 ? st->members / v->elapsed_s : NAN);
 	bmc_json_int(j, "threads", v->threads);
+	if (v->zones != NULL) {
+		int i;
+
+		bmc_json_begin_array(j, "zones");
+		for (i = 0; i < bmc_zones_count(v->zones); i++) {
+			const struct bmc_zone_risk *z = &v->zone_risk[i];
+
+			bmc_json_begin_object(j, NULL);
+			bmc_json_string(j, "name", bmc_zones_name(v->zones, i));
+			bmc_json_string(j, "kind", bmc_zone_kind_name(bmc_zones_kind(v->zones, i)));
+			bmc_json_number(j, "p_landing", z->p_landing);
+			bmc_json_number(j, "p_overflight", z->p_overflight);
+			bmc_json_int(j, "overflight_sample", z->overflight_sample);
+			bmc_json_bool(j, "deterministic_landing", z->det_landing);
+			bmc_json_bool(j, "deterministic_overflight", z->det_overflight);
+			bmc_json_number(j, "deterministic_time_over_s", z->det_time_s);
+			bmc_json_end_object(j);
+		}
+		bmc_json_end_array(j);
+	}
 }
 
 static void
@@ -160,6 +180,20 @@ bmc_report_run_text(FILE *f, const struct bmc_run_view *v)
 		fprintf(f, "  %d-sigma  %8.2f x %7.2f km  %6.1f deg\n", k + 1,
 			st->ellipse[k].semi_major_km, st->ellipse[k].semi_minor_km,
 			st->ellipse[k].azimuth_deg);
+	if (v->zones != NULL && bmc_zones_count(v->zones) > 0) {
+		fprintf(f, "\nRisk zones (landing: share of landed members inside; overflight: share of "
+			   "%d re-flown tracks touching it)\n", v->zone_risk[0].overflight_sample);
+		for (k = 0; k < bmc_zones_count(v->zones); k++) {
+			const struct bmc_zone_risk *z = &v->zone_risk[k];
+
+			fprintf(f, "  %-36.36s %-13s landing %6.2f%%  overflight %6.2f%%  "
+				   "deterministic %s, %.0f s over\n", bmc_zones_name(v->zones, k),
+				bmc_zone_kind_name(bmc_zones_kind(v->zones, k)), 100.0 * z->p_landing,
+				100.0 * z->p_overflight,
+				z->det_landing ? "lands inside" : z->det_overflight ? "crosses" : "clear",
+				z->det_time_s);
+		}
+	}
 	fprintf(f, "\nHow to read this: the n-sigma ellipse holds the same share of landings as\n"
 		"+-n sd of a normal law in one dimension (68.3%%, 95.4%%, 99.7%%): its semi-axes\n"
 		"are 1.515, 2.486 and 3.439 times the sd along the principal axes. The ranges are\n"

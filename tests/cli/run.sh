@@ -48,6 +48,42 @@ if expect_exit 0 "$BMC_BIN" run -n 30; then
 	grep -q "deterministic" "$T/out" || fail "the text report has no deterministic landing"
 fi
 
+# Zone risk in the run report: the landing probability equals the share of the CSV's landing
+# points inside the polygon, counted here independently (ray casting).
+if command -v "${PYTHON3:-python3}" >/dev/null 2>&1; then
+	Z="$BMC_SRCDIR/share/balloonmc/zones/korea-example.geojson"
+	if expect_exit 0 "$BMC_BIN" run -n 150 --seed 11 --json --csv "$T/z.csv" \
+		--set "zones.no_landing=$Z"; then
+		"${PYTHON3:-python3}" - "$T/out" "$T/z.csv" "$Z" <<'PYEOF' || fail "zone probabilities differ from the CSV count"
+import csv, json, sys
+run = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+feats = json.load(open(sys.argv[3]))["features"]
+def inside(ring, x, y):
+    c = False
+    for (x1, y1), (x2, y2) in zip(ring, ring[1:]):
+        if (y1 > y) != (y2 > y) and x < x1 + (y - y1) * (x2 - x1) / (y2 - y1):
+            c = not c
+    return c
+def in_poly(rings, x, y):
+    return inside(rings[0], x, y) and not any(inside(h, x, y) for h in rings[1:])
+def in_feat(f, x, y):
+    g = f["geometry"]
+    polys = [g["coordinates"]] if g["type"] == "Polygon" else g["coordinates"]
+    return any(in_poly(p, x, y) for p in polys)
+latk = [k for k in rows[0] if k.startswith("landing_lat") or k == "lat"][0]
+lonk = [k for k in rows[0] if k.startswith("landing_lon") or k == "lon"][0]
+pts = [(float(r[lonk]), float(r[latk])) for r in rows if r[latk] not in ("", "nan")]
+assert len(run["zones"]) == len(feats), (len(run["zones"]), len(feats))
+for f, z in zip(feats, run["zones"]):
+    p = sum(in_feat(f, x, y) for x, y in pts) / len(pts)
+    assert abs(p - z["p_landing"]) < 1e-9, (f["properties"]["name"], p, z["p_landing"])
+print("zones ok", [z["p_landing"] for z in run["zones"]])
+PYEOF
+		pass "zone landing probabilities match the CSV"
+	fi
+fi
+
 # Usage errors: exit 2 with a sentence.
 expect_exit 2 "$BMC_BIN" run -n 0 && expect_err "number of members"
 expect_exit 2 "$BMC_BIN" run -n abc && expect_err "number of members"
