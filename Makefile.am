@@ -131,6 +131,9 @@ SHELL_TESTS = \
 	tests/cli/scan.sh \
 	tests/cli/fetch.sh \
 	tests/cli/outputs.sh \
+	tests/cli/fuzz_regress.sh \
+	tests/cli/badinput.sh \
+	tests/cli/robustness.sh \
 	tests/cli/tui.sh
 
 check_PROGRAMS = $(UNIT_TESTS)
@@ -194,7 +197,7 @@ tests_test_scan_SOURCES = tests/test_scan.c
 tests_test_scan_CFLAGS = $(TEST_CFLAGS)
 tests_test_scan_LDADD = $(TEST_LIBS)
 
-EXTRA_DIST = $(SHELL_TESTS) tests/cli/lib.sh tests/data .ci/run README.md
+EXTRA_DIST = $(SHELL_TESTS) tests/cli/lib.sh tests/data tests/fuzz .ci/run README.md
 
 # The benchmark: members per second of the default mission at full physics.
 bench: balloonmc
