@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "balloonmc/atomic_file.h"
 #include "balloonmc/cause.h"
 #include "cli.h"
 
@@ -119,11 +120,18 @@ bmc_cli_stderr_is_tty(void)
 	return isatty(STDERR_FILENO);
 }
 
+/* The first SIGINT or SIGTERM asks the running job to stop (it polls bmc_cli_interrupted and
+ * exits with 130, writing nothing); a second one removes the temporary output files and exits
+ * at once with the same status. */
 static void
 on_signal(int sig)
 {
 	(void)sig;
-	bmc_cli_interrupted = 1;
+	if (__atomic_load_n(&bmc_cli_interrupted, __ATOMIC_RELAXED)) {
+		bmc_afile_abort_all_signal_safe();
+		_exit(130);
+	}
+	__atomic_store_n(&bmc_cli_interrupted, 1, __ATOMIC_RELAXED);
 }
 
 void

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "balloonmc/atmosphere.h"
 #include "balloonmc/atomic_file.h"
 #include "balloonmc/cause.h"
 #include "balloonmc/constants.h"
@@ -46,6 +47,68 @@ write_csv(const char *path, const bmc_track *tr, char **cause)
 	return bmc_afile_commit(af, cause);
 }
 
+/* What the result says about how the flight went, for the report and JSON. */
+struct fly_outcome {
+	int reached_float;       /* the balloon came to float (vented, or at its float altitude) */
+	int terminated;          /* the descent began with the termination, not by itself */
+	int above_top;           /* rose above the highest level of gridded data */
+	double top_m;            /* standard height of that level (m) */
+	double land_fraction;    /* at the landing, -1 when the data have no land mask */
+	char reason[320];        /* a sentence: how the flight ended */
+	char note[320];          /* a sentence about the data top, or empty */
+};
+
+static void
+fly_outcome(const struct bmc_mission *m, const bmc_weather *w, const struct bmc_flight_result *r,
+	    struct fly_outcome *o)
+{
+	struct bmc_wx_extent e;
+	double target, gm;
+
+	memset(o, 0, sizeof *o);
+	if (m->balloon.model == BMC_MODEL_KINEMATIC)
+		target = m->balloon.float_altitude_m > 0 ? m->balloon.float_altitude_m
+							 : m->balloon.burst_altitude_m;
+	else
+		target = m->balloon.target_altitude_m;
+	o->reached_float = r->gas_vented_kg > 0 || r->max_altitude_m >= 0.98 * target;
+	o->terminated = r->termination_time_s < r->landing_time_s - 1e-3;
+	if (o->terminated && o->reached_float)
+		snprintf(o->reason, sizeof o->reason, "terminated at float %.2f h after launch, then "
+			 "landed.", r->termination_time_s / 3600.0);
+	else if (o->terminated)
+		snprintf(o->reason, sizeof o->reason, "terminated %.2f h after launch before reaching "
+			 "float (%.0f m of the %.0f m float altitude), then landed.",
+			 r->termination_time_s / 3600.0, r->max_altitude_m, target);
+	else if (o->reached_float)
+		snprintf(o->reason, sizeof o->reason, "came down by itself from float and landed "
+			 "%.2f h after launch, before the termination.", r->landing_time_s / 3600.0);
+	else
+		snprintf(o->reason, sizeof o->reason, "never reached float: it rose to %.0f m of the "
+			 "%.0f m float altitude, lost its lift and came back to the ground %.2f h after "
+			 "launch, before the termination.", r->max_altitude_m, target,
+			 r->landing_time_s / 3600.0);
+	o->land_fraction = -1;
+	if (bmc_weather_ground(w, r->landing_lat, r->landing_lon, &gm, &o->land_fraction) != 0)
+		o->land_fraction = -1;
+	bmc_weather_extent(w, &e);
+	if (e.gridded && e.top_pa > 0) {
+		o->top_m = bmc_atm_standard_height(e.top_pa);
+		o->above_top = r->max_altitude_m > o->top_m;
+		if (o->above_top)
+			snprintf(o->note, sizeof o->note, "the flight rose to %.0f m, above the top of "
+				 "the weather data (%g hPa, about %.0f m): above it the temperature and "
+				 "pressure follow the standard atmosphere's shape and the wind is held "
+				 "at its top value.", r->max_altitude_m, e.top_pa / 100.0, o->top_m);
+	}
+}
+
+static const char *
+surface_name(double land_fraction)
+{
+	return land_fraction < 0 ? "unknown" : land_fraction >= 0.5 ? "land" : "sea";
+}
+
 int
 bmc_cmd_fly(int argc, char **argv)
 {
@@ -56,6 +119,7 @@ bmc_cmd_fly(int argc, char **argv)
 	struct bmc_flight_setup setup;
 	struct bmc_member mem;
 	struct bmc_flight_result res;
+	struct fly_outcome oc;
 	bmc_weather *w = NULL;
 	bmc_flight_ws *ws = NULL;
 	bmc_track *tr = NULL;
@@ -146,6 +210,7 @@ bmc_cmd_fly(int argc, char **argv)
 	bmc_geo_inverse(m->launch.latitude, m->launch.longitude, res.landing_lat, res.landing_lon, &dist,
 			&bearing);
 	lon_land = bmc_geo_wrap_lon(res.landing_lon);
+	fly_outcome(m, w, &res, &oc);
 	bmc_time_format(m->launch.time, m->launch.tz_offset_s, tbuf, sizeof tbuf);
 	if (com.json) {
 		struct bmc_json j;
@@ -168,6 +233,20 @@ bmc_cmd_fly(int argc, char **argv)
 		bmc_json_number(&j, "lon", m->launch.longitude);
 		bmc_json_string(&j, "time", tbuf);
 		bmc_json_end_object(&j);
+		bmc_json_string(&j, "end", bmc_flight_end_name(res.end));
+		bmc_json_string(&j, "outcome", oc.reason);
+		bmc_json_bool(&j, "reached_float", oc.reached_float);
+		bmc_json_bool(&j, "terminated", oc.terminated);
+		if (oc.land_fraction >= 0)
+			bmc_json_number(&j, "land_fraction", oc.land_fraction);
+		else
+			bmc_json_null(&j, "land_fraction");
+		bmc_json_string(&j, "surface", surface_name(oc.land_fraction));
+		if (oc.top_m > 0)
+			bmc_json_number(&j, "data_top_m", oc.top_m);
+		else
+			bmc_json_null(&j, "data_top_m");
+		bmc_json_bool(&j, "above_data_top", oc.above_top);
 		bmc_json_number(&j, "distance_km", dist / 1000.0);
 		bmc_json_number(&j, "bearing_deg", bearing);
 		bmc_json_number(&j, "gas_vented_kg", res.gas_vented_kg);
@@ -190,6 +269,13 @@ bmc_cmd_fly(int argc, char **argv)
 		       res.landing_lat, lon_land, res.ground_m, res.landing_time_s,
 		       res.landing_time_s / 3600.0);
 		printf("Distance    %.2f km from launch, bearing %.1f deg\n", dist / 1000.0, bearing);
+		printf("Surface     %s", surface_name(oc.land_fraction));
+		if (oc.land_fraction >= 0)
+			printf(" (land fraction %.2f)", oc.land_fraction);
+		printf("\n");
+		printf("Outcome     The balloon %s\n", oc.reason);
+		if (oc.note[0])
+			printf("Note        %c%s\n", 'T', oc.note + 1);
 		if (csv != NULL && strcmp(csv, "-") != 0)
 			printf("Track       %d points written to %s\n", bmc_track_len(tr), csv);
 	}

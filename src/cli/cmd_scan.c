@@ -399,9 +399,9 @@ bmc_cmd_scan(int argc, char **argv)
 		ex = bmc_status_exit_code(rc);
 		goto out;
 	}
-	if (csv != NULL && bmc_afile_open(csv, &af, &cause) != BMC_OK) {
+	if (csv != NULL && (rc = bmc_afile_open(csv, &af, &cause)) != BMC_OK) {
 		bmc_cli_error("scan", "%s", cause ? cause : "cannot write the CSV file.");
-		ex = 2;
+		ex = bmc_status_exit_code(rc);
 		goto out;
 	}
 
@@ -416,6 +416,11 @@ bmc_cmd_scan(int argc, char **argv)
 	if (bmc_cli_stderr_is_tty() && !c.json)
 		spec.progress = scan_progress;
 	rc = bmc_scan_run(&spec, &s, &cause);
+	if (rc == BMC_ECANCEL || (rc == BMC_OK && bmc_cli_interrupted)) {
+		bmc_cli_error("scan", "interrupted; no output written.");
+		ex = 130;
+		goto out;
+	}
 	if (rc != BMC_OK) {
 		bmc_cli_error("scan", "%s", cause ? cause : "the scan failed.");
 		ex = bmc_status_exit_code(rc);

@@ -1,11 +1,14 @@
 #include "config.h"
 
+#include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
 #include <gsl/gsl_errno.h>
 
+#include "balloonmc/atomic_file.h"
 #include "cli.h"
 
 static void
@@ -41,6 +44,48 @@ static const struct {
 	{ "tui", bmc_cmd_tui },
 };
 
+/* Until a command installs its own handlers (bmc_cli_catch_signals), SIGINT and SIGTERM remove
+ * the temporary output files and exit with 130, like an interrupted batch job. */
+static void
+on_early_signal(int sig)
+{
+	(void)sig;
+	bmc_afile_abort_all_signal_safe();
+	_exit(130);
+}
+
+static void
+exit_on_signals(void)
+{
+	struct sigaction sa;
+
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = on_early_signal;
+	sigemptyset(&sa.sa_mask);
+	sigaction(SIGINT, &sa, NULL);
+	sigaction(SIGTERM, &sa, NULL);
+}
+
+/* Runs a command; a command that succeeded but whose standard output could not be written
+ * (a full disk, a closed pipe) fails with status 1. */
+static int
+run_command(int (*fn)(int, char **), int argc, char **argv)
+{
+	int ex = fn(argc, argv);
+
+	errno = 0;
+	if ((fflush(stdout) != 0 || ferror(stdout)) && ex == 0) {
+		if (errno != 0)
+			fprintf(stderr, "balloonmc %s: cannot write to the standard output: %s.\n",
+				argv[0], strerror(errno));
+		else
+			fprintf(stderr, "balloonmc %s: cannot write to the standard output (a write "
+				"failed: a full disk or a closed pipe).\n", argv[0]);
+		ex = 1;
+	}
+	return ex;
+}
+
 int
 main(int argc, char **argv)
 {
@@ -57,8 +102,12 @@ main(int argc, char **argv)
 	}
 	if (argc >= 2 && argv[1][0] != '-') {
 		for (i = 0; i < sizeof commands / sizeof commands[0]; i++) {
-			if (strcmp(argv[1], commands[i].name) == 0)
+			if (strcmp(argv[1], commands[i].name) != 0)
+				continue;
+			if (commands[i].fn == bmc_cmd_tui)
 				return commands[i].fn(argc - 1, argv + 1);
+			exit_on_signals();
+			return run_command(commands[i].fn, argc - 1, argv + 1);
 		}
 		fprintf(stderr, "balloonmc: '%s' is not a command; the commands are design, fly, run, "
 				"sensitivity, scan, wind, fetch, bench and tui.\n", argv[1]);

@@ -247,7 +247,7 @@ cancelled(struct run *r)
 	const volatile int *c = r->spec->setup.cancel;
 
 	return atomic_load_explicit(&r->stop, memory_order_relaxed) ||
-	       (c != NULL && *c);
+	       (c != NULL && __atomic_load_n(c, __ATOMIC_RELAXED));
 }
 
 /* Flies member i into its slot. */
@@ -410,7 +410,8 @@ bmc_ensemble_run(const struct bmc_ensemble_spec *spec, struct bmc_member_result 
 		}
 	}
 	if (rc == BMC_OK && (atomic_load(&run.stop) ||
-			     (spec->setup.cancel != NULL && *spec->setup.cancel))) {
+			     (spec->setup.cancel != NULL &&
+			      __atomic_load_n(spec->setup.cancel, __ATOMIC_RELAXED)))) {
 		bmc_cause_set(cause, "the ensemble was cancelled after %d of %d members.",
 			      atomic_load(&run.done), spec->members);
 		rc = BMC_ECANCEL;

@@ -281,6 +281,10 @@ struct parse {
 	int zones_reset[2], events_reset[2];
 	char sections[16][32];
 	int nsections;
+	char headers[16][32]; /* every [section] line, even one with no key after it */
+	int header_line[16];
+	int nheaders;
+	int dup_line, dup_header; /* the first repeated header, 0 when none */
 	char last_section[32];
 	int last_key;
 	int nkeys;
@@ -411,18 +415,21 @@ parse_number(const char *v, double *out)
 	*out = strtod(v, &end);
 	while (end != v && isspace((unsigned char)*end))
 		end++;
-	return end == v || *end != '\0' || errno == ERANGE ? -1 : 0;
+	if (end == v || *end != '\0')
+		return -1;
+	/* overflow is an error; an underflow (1e-400) is the nearest double, range-checked after */
+	return errno == ERANGE && isinf(*out) ? -2 : 0;
 }
 
 static void
 range_text(const struct key *k, char *buf, size_t len)
 {
 	if (k->flags & LO_OPEN)
-		snprintf(buf, len, "more than %g and at most %g", k->lo, k->hi);
+		snprintf(buf, len, "more than %.10g and at most %.10g", k->lo, k->hi);
 	else if (k->flags & ZERO_OK)
-		snprintf(buf, len, "0, or between %g and %g", k->lo, k->hi);
+		snprintf(buf, len, "0, or between %.10g and %.10g", k->lo, k->hi);
 	else
-		snprintf(buf, len, "between %g and %g", k->lo, k->hi);
+		snprintf(buf, len, "between %.10g and %.10g", k->lo, k->hi);
 }
 
 static int
@@ -430,9 +437,14 @@ set_double(struct parse *p, const struct key *k, const char *v, double *dst)
 {
 	double x;
 	char r[128];
+	int rc;
 
 	range_text(k, r, sizeof r);
-	if (parse_number(v, &x) != 0)
+	rc = parse_number(v, &x);
+	if (rc == -2)
+		return fail(p, "%s.%s = '%s' is too large for a number; it must be %s.",
+			    k->section, k->name, v, r);
+	if (rc != 0)
 		return fail(p, "%s.%s = '%s' is not a number; it must be a number %s (SI units).",
 			    k->section, k->name, v, r);
 	if (!isfinite(x))
@@ -674,7 +686,7 @@ set_value(struct parse *p, int ki, const char *v, int append)
 		if (set_double(p, k, v, &x) == 0)
 			return 0;
 		if (x != floor(x))
-			return fail(p, "%s.%s = %s must be a whole number between %g and %g.",
+			return fail(p, "%s.%s = %s must be a whole number between %.10g and %.10g.",
 				    k->section, k->name, v, k->lo, k->hi);
 		*(int *)base = (int)x;
 		return 1;
@@ -838,6 +850,42 @@ handler(void *user, const char *section, const char *name, const char *value)
 	return p->status == BMC_OK;
 }
 
+/* A '[section]' line: refuses one without its ']' and notes a section that appears twice,
+ * even when no key follows (libinih only reports sections through their keys). */
+static void
+check_header(struct parse *p, const char *s)
+{
+	const char *close = strchr(s, ']');
+	size_t n;
+	int i;
+
+	if (p->status != BMC_OK)
+		return;
+	if (close == NULL) {
+		n = strcspn(s, "\r\n");
+		fail(p, "'%.*s' is not a section header: it has no closing ']'; write [section].",
+		     (int)(n < 40 ? n : 40), s);
+		return;
+	}
+	n = (size_t)(close - s - 1);
+	if (n >= sizeof p->headers[0])
+		return; /* an unknown section: the handler names it */
+	for (i = 0; i < p->nheaders; i++) {
+		if (strlen(p->headers[i]) == n && strncmp(p->headers[i], s + 1, n) == 0) {
+			/* reported after the parse unless a key under it is refused first */
+			if (p->dup_line == 0) {
+				p->dup_line = p->line;
+				p->dup_header = i;
+			}
+			return;
+		}
+	}
+	if (p->nheaders < 16) {
+		snprintf(p->headers[p->nheaders], sizeof p->headers[0], "%.*s", (int)n, s + 1);
+		p->header_line[p->nheaders++] = p->line;
+	}
+}
+
 /* fgets that counts lines, notices over-long lines and indented continuation lines. */
 static char *
 reader(char *str, int num, void *stream)
@@ -852,6 +900,14 @@ reader(char *str, int num, void *stream)
 	if (n == (size_t)num - 1 && str[n - 1] != '\n' && !feof(p->f))
 		p->long_line = p->long_line ? p->long_line : p->line;
 	p->line_indented = str[0] == ' ' || str[0] == '\t';
+	{
+		const char *t = str;
+
+		while (*t == ' ' || *t == '\t')
+			t++;
+		if (*t == '[')
+			check_header(p, t);
+	}
 	return str;
 }
 
@@ -915,6 +971,12 @@ parse_file(const char *path, struct bmc_mission *m, char **cause)
 	}
 	if (rc < 0) {
 		bmc_cause_set(cause, "%s: cannot read the mission file.", path);
+		return BMC_EINPUT;
+	}
+	if (p.dup_line > 0) {
+		bmc_cause_set(cause, "%s:%d: the section [%s] appears twice (first on line %d); keep "
+			      "each section once.", path, p.dup_line, p.headers[p.dup_header],
+			      p.header_line[p.dup_header]);
 		return BMC_EINPUT;
 	}
 	if (p.nkeys == 0) {

@@ -322,7 +322,7 @@ bmc_scan_run(const struct bmc_scan_spec *spec, struct bmc_scan *out, char **caus
 	for (i = 0; i < n; i++) {
 		struct bmc_scan_row *row = &out->rows[i];
 
-		if (spec->cancel != NULL && *spec->cancel) {
+		if (spec->cancel != NULL && __atomic_load_n(spec->cancel, __ATOMIC_RELAXED)) {
 			bmc_cause_set(cause, "the scan was cancelled.");
 			out->nrows = i;
 			rc = BMC_ECANCEL;

@@ -924,7 +924,8 @@ bmc_zones_overflight(const bmc_zones *z, const struct bmc_ensemble_spec *spec, i
 		struct bmc_flight_result res;
 		char *fcause = NULL;
 
-		if (spec->setup.cancel != NULL && *spec->setup.cancel) {
+		if (spec->setup.cancel != NULL &&
+		    __atomic_load_n(spec->setup.cancel, __ATOMIC_RELAXED)) {
 			rc = BMC_ECANCEL;
 			bmc_cause_set(cause, "cancelled.");
 			goto out;

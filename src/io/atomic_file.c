@@ -16,7 +16,7 @@
 
 struct bmc_afile {
 	char *path;
-	char *tmp;            /* NULL for stdout */
+	char *tmp;            /* NULL for stdout and for a device or pipe written in place */
 	FILE *f;
 	int slot;
 };
@@ -66,6 +66,33 @@ bmc_afile_open(const char *path, bmc_afile **out, char **cause)
 		*out = a;
 		return BMC_OK;
 	}
+	{
+		struct stat st;
+
+		/* A device or a pipe (/dev/null, /dev/stdout, a FIFO) is written in place: renaming
+		 * a temporary file onto it would replace the device node itself. */
+		if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+			bmc_cause_set(cause, "cannot write the output file %s: it is a directory; give "
+				      "a file name.", path);
+			free(a);
+			return BMC_EIO;
+		}
+		if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+			if ((a->path = strdup(path)) == NULL) {
+				free(a);
+				return BMC_ENOMEM;
+			}
+			if ((a->f = fopen(path, "w")) == NULL) {
+				bmc_cause_set(cause, "cannot open the output %s: %s.", path,
+					      strerror(errno));
+				free(a->path);
+				free(a);
+				return BMC_EIO;
+			}
+			*out = a;
+			return BMC_OK;
+		}
+	}
 	if ((a->path = strdup(path)) == NULL || asprintf(&a->tmp, "%s.tmp.XXXXXX", path) < 0) {
 		a->tmp = NULL;
 		bmc_afile_abort(a);
@@ -107,10 +134,18 @@ bmc_afile_commit(bmc_afile *a, char **cause)
 	int err = 0;
 
 	if (a->tmp == NULL) {
-		err = fflush(a->f) != 0 || ferror(a->f);
+		char where[512];
+
+		snprintf(where, sizeof where, "%s", a->path != NULL ? a->path : "the standard output");
+		errno = 0;
+		if (fflush(a->f) != 0 || ferror(a->f))
+			err = errno != 0 ? errno : EIO;
+		if (a->f != stdout && fclose(a->f) != 0 && err == 0)
+			err = errno != 0 ? errno : EIO;
+		free(a->path);
 		free(a);
 		if (err) {
-			bmc_cause_set(cause, "cannot write to the standard output: %s.", strerror(errno));
+			bmc_cause_set(cause, "cannot write to %s: %s.", where, strerror(err));
 			return BMC_EIO;
 		}
 		return BMC_OK;

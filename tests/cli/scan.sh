@@ -171,8 +171,8 @@ printf '{"type": "FeatureCollection", "features": [' >"$T/broken.geojson"
 expect_exit 2 "$BMC_BIN" scan -m "$T/m.ini" --set "zones.no_overflight=$T/broken.geojson" \
 	--from 2011-10-11T09:00+09:00 --to 2011-10-11T12:00+09:00 --every 1 &&
 	expect_err "broken.geojson: not a JSON file"
-expect_exit 2 "$BMC_BIN" scan -m "$T/m.ini" --from 2011-10-11T09:00+09:00 --to 2011-10-11T12:00+09:00 \
-	--every 1 --csv "$T/no/such/dir/x.csv"
+expect_exit 1 "$BMC_BIN" scan -m "$T/m.ini" --from 2011-10-11T09:00+09:00 --to 2011-10-11T12:00+09:00 \
+	--every 1 --csv "$T/no/such/dir/x.csv" && expect_err "x.csv"
 [ -e "$T/no/such/dir/x.csv" ] && fail "a CSV appeared in a missing directory"
 
 finish
