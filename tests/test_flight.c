@@ -227,6 +227,9 @@ START_TEST(test_parachute_terminal_velocity)
 	int i, n, checked = 0;
 
 	fx_init(&f, "table1", sets, 2);
+	/* The zeroth-order model falls at the terminal speed from the cut-down on; the default
+	 * (adaptive) one after the transient from rest, a few times vt / g (< 30 s). */
+	f.s.full_dynamics = BMC_DYN_QUASI_STEADY;
 	ck_assert_int_eq(fx_fly(&f, 1), BMC_OK);
 	n = bmc_track_len(f.tr);
 	for (i = 0; i < n; i++) {
@@ -235,6 +238,26 @@ START_TEST(test_parachute_terminal_velocity)
 		double vt;
 
 		if (p->phase != BMC_PHASE_DESCENT)
+			continue;
+		bmc_atm_standard(p->alt_m, &a);
+		vt = sqrt(2 * f.m.balloon.payload_mass_kg * a.gravity_ms2 / (a.density_kgm3 * 1.7));
+		ck_assert_double_eq_tol(-p->vz_ms, vt, 0.005 * vt);
+		checked++;
+	}
+	ck_assert(checked > 20);
+	checked = 0;
+	f.s.full_dynamics = BMC_DYN_ADAPTIVE;
+	ck_assert_int_eq(fx_fly(&f, 1), BMC_OK);
+	n = bmc_track_len(f.tr);
+	for (i = 0; i < n; i++) {
+		const struct bmc_track_point *p = bmc_track_at(f.tr, i);
+		struct bmc_atm a;
+		double vt;
+
+		/* high up the payload falls faster than the local terminal speed: it decelerates
+		 * by about vt^2 / (2 H) into denser air (~2% at 30 km, < 0.3% below 15 km) */
+		if (p->phase != BMC_PHASE_DESCENT || p->t_s < f.r.termination_time_s + 30.0 ||
+		    p->alt_m > 15000.0)
 			continue;
 		bmc_atm_standard(p->alt_m, &a);
 		vt = sqrt(2 * f.m.balloon.payload_mass_kg * a.gravity_ms2 / (a.density_kgm3 * 1.7));
@@ -376,6 +399,48 @@ START_TEST(test_termination_kinds)
 }
 END_TEST
 
+/* The default (adaptive) dynamics against eq. (8) in full at a 1000x tighter tolerance, in the
+ * real GFS winds of the default mission, over members that vary the lift, the drag and the
+ * volume as an ensemble does: issue 8 allows 100 m median and 300 m at the 95th percentile; we
+ * ask every member to stay within 100 m. The zeroth-order model (wind-following, dvz/dt = 0) is
+ * checked to be far off, so the test can tell the two apart. */
+START_TEST(test_adaptive_vs_full)
+{
+	static struct fx f;
+	static const double dl[] = { 0, 0.04, -0.04, 0, 0, 0, 0, 0.03 };
+	static const double dc[] = { 0, 0, 0, 0.2, -0.2, 0, 0, -0.15 };
+	static const double vf[] = { 1, 1, 1, 1, 1, 1.02, 0.98, 1.01 };
+	double worst = 0, worst_qs = 0;
+	int k;
+
+	fx_init(&f, "default", NULL, 0);
+	for (k = 0; k < (int)(sizeof dl / sizeof dl[0]); k++) {
+		double lat, lon, d;
+
+		bmc_member_nominal(&f.m, &f.mem);
+		f.mem.free_lift += dl[k];
+		f.mem.drag_coefficient += dc[k];
+		f.mem.volume_factor = vf[k];
+		f.s.full_dynamics = BMC_DYN_FULL;
+		f.s.rtol_scale = 1e-3;
+		ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+		lat = f.r.landing_lat;
+		lon = f.r.landing_lon;
+		f.s.full_dynamics = BMC_DYN_ADAPTIVE;
+		f.s.rtol_scale = 1.0;
+		ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+		d = dist_m(lat, lon, f.r.landing_lat, f.r.landing_lon);
+		ck_assert_msg(d < 100.0, "member %d: adaptive %.1f m from the full dynamics", k, d);
+		worst = fmax(worst, d);
+		f.s.full_dynamics = BMC_DYN_QUASI_STEADY;
+		ck_assert_int_eq(fx_fly(&f, 0), BMC_OK);
+		worst_qs = fmax(worst_qs, dist_m(lat, lon, f.r.landing_lat, f.r.landing_lon));
+	}
+	ck_assert_msg(worst_qs > 2.0 * worst, "zeroth order %.1f m, adaptive %.1f m", worst_qs, worst);
+	fx_free(&f);
+}
+END_TEST
+
 int
 main(void)
 {
@@ -395,6 +460,7 @@ main(void)
 	tcase_add_test(tc, test_no_lift);
 	tcase_add_test(tc, test_ballast_valve);
 	tcase_add_test(tc, test_termination_kinds);
+	tcase_add_test(tc, test_adaptive_vs_full);
 	suite_add_tcase(s, tc);
 	sr = srunner_create(s);
 	srunner_run_all(sr, CK_NORMAL);

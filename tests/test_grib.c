@@ -250,6 +250,33 @@ START_TEST(analytic_interior)
 }
 END_TEST
 
+/* The sample's gradients are the analytic field's (linear fields: exact up to the floats). */
+START_TEST(analytic_gradients)
+{
+	static const double pts[][3] = { { 34.62, 127.19, 12345.6 }, { 37.77, 121.3, 3333.3 },
+					 { 31.1, 133.4, 27000.0 } };
+	bmc_weather *w;
+	struct bmc_wx x;
+	size_t i;
+
+	fx_file(fx_path("a.grib2"), &region_n2s, 20150630, 0, -1, &field_a, 0, NULL);
+	w = load1(fx_path("a.grib2"));
+	for (i = 0; i < sizeof pts / sizeof pts[0]; i++) {
+		ck_assert_int_eq(bmc_weather_sample(w, NULL, NULL, pts[i][0], pts[i][1], pts[i][2], t_fx,
+						    &x), BMC_OK);
+		ck_assert_double_eq_tol(x.du_dz, field_a.du_dz, 2e-6);
+		ck_assert_double_eq_tol(x.dv_dz, -0.0004, 2e-6);
+		ck_assert_double_eq_tol(x.dtemp_dz, -0.001, 2e-6);
+		ck_assert_double_eq_tol(x.du_dlat, field_a.du_dlat, 2e-3);
+		ck_assert_double_eq_tol(x.du_dlon, field_a.du_dlon, 2e-3);
+		ck_assert_double_eq_tol(x.dv_dlat, 0.1, 2e-3);
+		ck_assert_double_eq_tol(x.dv_dlon, -0.05, 2e-3);
+		ck_assert_double_eq(x.du_dt, 0.0); /* one valid time: a steady field */
+	}
+	bmc_weather_free(w);
+}
+END_TEST
+
 START_TEST(analytic_pressure_at_nodes)
 {
 	bmc_weather *w;
@@ -461,6 +488,9 @@ START_TEST(time_interpolation)
 	ck_assert_int_eq(bmc_weather_sample(w, NULL, NULL, 35, 125, 5000, t0 + 7200, &x), BMC_OK);
 	ck_assert_double_eq_tol(x.u_ms, 6.0, 2e-3);
 	ck_assert_double_eq_tol(x.v_ms, -0.0004 * 5000 + 2.0, 2e-3);
+	/* the tendencies: (-2 - 10) / 6 h and 6 / 6 h */
+	ck_assert_double_eq_tol(x.du_dt, -12.0 / 21600.0, 1e-7);
+	ck_assert_double_eq_tol(x.dv_dt, 6.0 / 21600.0, 1e-7);
 	ck_assert_int_eq(bmc_weather_sample(w, NULL, NULL, 35, 125, 5000, t1, &x), BMC_OK);
 	ck_assert_double_eq_tol(x.u_ms, -2.0, 2e-3);
 	ck_assert_int_eq(bmc_weather_sample(w, NULL, NULL, 35, 125, 5000, t1 + 1, &x), BMC_EFAIL);
@@ -734,6 +764,7 @@ main(int argc, char **argv)
 	tcase_add_test(tc, scanning_directions);
 	tcase_add_test(tc, outside_region);
 	tcase_add_test(tc, antimeridian_wrap);
+	tcase_add_test(tc, analytic_gradients);
 	tcase_add_test(tc, sub_hpa_levels);
 	tcase_add_test(tc, extensions);
 	tcase_add_test(tc, time_interpolation);

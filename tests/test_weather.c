@@ -274,6 +274,63 @@ END_TEST
 
 /* Correlated mode: marginal sd close to sd_ms; correlation exp(-1/2) at one length (horizontal)
  * and one height (vertical), from 600 members. */
+/* The sample's gradients of a perturbed standard atmosphere: the central differences of the
+ * sampled wind (the lattice is trilinear: exact inside a cell), the 1976 lapse rate. */
+START_TEST(gradients)
+{
+	bmc_weather *w = bmc_weather_standard_alloc();
+	struct bmc_wind_pert_spec spec = { BMC_WIND_CORRELATED, 0, { 30, 40, 120, 135 }, 2.0, 300,
+					   2000 };
+	bmc_wind_pert *p = NULL;
+	struct bmc_wx a, lo, hi;
+	const double lat = 33.123, lon = 127.377, z = 10123.0, hz = 0.5, hd = 1e-4;
+
+	ck_assert_int_eq(bmc_wind_pert_alloc(w, &spec, &p, NULL), BMC_OK);
+	bmc_wind_pert_draw(p, 42, 7);
+	ck_assert_int_eq(bmc_weather_sample(w, p, NULL, lat, lon, z, 0, &a), BMC_OK);
+	/* -6.5 K per geopotential km; dH/dz = (r0 / (r0 + z))^2 */
+	ck_assert_double_eq_tol(a.dtemp_dz, -0.0065 * pow(BMC_R0_EARTH / (BMC_R0_EARTH + z), 2), 1e-7);
+	bmc_weather_sample(w, p, NULL, lat, lon, z - hz, 0, &lo);
+	bmc_weather_sample(w, p, NULL, lat, lon, z + hz, 0, &hi);
+	ck_assert(fabs(a.du_dz) > 0);
+	ck_assert_double_eq_tol(a.du_dz, (hi.u_ms - lo.u_ms) / (2 * hz), 1e-6);
+	ck_assert_double_eq_tol(a.dv_dz, (hi.v_ms - lo.v_ms) / (2 * hz), 1e-6);
+	bmc_weather_sample(w, p, NULL, lat - hd, lon, z, 0, &lo);
+	bmc_weather_sample(w, p, NULL, lat + hd, lon, z, 0, &hi);
+	ck_assert_double_eq_tol(a.du_dlat, (hi.u_ms - lo.u_ms) / (2 * hd), 1e-4);
+	ck_assert_double_eq_tol(a.dv_dlat, (hi.v_ms - lo.v_ms) / (2 * hd), 1e-4);
+	bmc_weather_sample(w, p, NULL, lat, lon - hd, z, 0, &lo);
+	bmc_weather_sample(w, p, NULL, lat, lon + hd, z, 0, &hi);
+	ck_assert_double_eq_tol(a.du_dlon, (hi.u_ms - lo.u_ms) / (2 * hd), 1e-4);
+	ck_assert_double_eq_tol(a.dv_dlon, (hi.v_ms - lo.v_ms) / (2 * hd), 1e-4);
+	ck_assert_double_eq(a.du_dt, 0.0);
+	bmc_wind_pert_free(p);
+	bmc_weather_free(w);
+}
+END_TEST
+
+/* bmc_weather_explain's sentences for points no weather covers. */
+START_TEST(explain_pole)
+{
+	bmc_weather *w = bmc_weather_standard_alloc();
+	char *cause = NULL;
+
+	bmc_weather_explain(w, 90.0, 127.2, 1000.0, 0, &cause);
+	ck_assert_ptr_nonnull(cause);
+	ck_assert_ptr_nonnull(strstr(cause, "north pole"));
+	free(cause);
+	cause = NULL;
+	bmc_weather_explain(w, -90.5, 0.0, 1000.0, 0, &cause);
+	ck_assert_ptr_nonnull(strstr(cause, "south pole"));
+	free(cause);
+	cause = NULL;
+	bmc_weather_explain(w, NAN, 0.0, 1000.0, 0, &cause);
+	ck_assert_ptr_nonnull(strstr(cause, "not a valid position"));
+	free(cause);
+	bmc_weather_free(w);
+}
+END_TEST
+
 START_TEST(correlated_statistics)
 {
 	bmc_weather *w = bmc_weather_standard_alloc();
@@ -429,6 +486,8 @@ main(void)
 	tcase_add_test(tc, reproducible);
 	tcase_add_test(tc, paper_synthetic);
 	tcase_add_test(tc, correlated_statistics);
+	tcase_add_test(tc, gradients);
+	tcase_add_test(tc, explain_pole);
 	tcase_add_test(tc, ensemble_mode);
 	tcase_add_test(tc, pert_errors);
 	tcase_add_test(tc, spec_from_mission);

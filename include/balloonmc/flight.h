@@ -59,9 +59,22 @@ struct bmc_flight_setup {
 	const bmc_weather *weather;
 	double rtol_scale;       /* multiplies the mission's tolerance (1 nominal; the benchmark's reference uses less) */
 	volatile int *cancel;    /* checked between steps; may be NULL */
-	int full_dynamics;       /* 1: integrate vx, vy, vz of eq. (8) with the virtual mass (a reference);
-				  * 0 (default): horizontal velocity = wind, vz from the quasi-steady
-				  * balance of eq. (8) (dvz/dt = 0); see flight.c for the error this costs */
+	int full_dynamics;       /* enum bmc_dynamics: how eq. (8) is integrated (see flight.c) */
+};
+
+/* Values of bmc_flight_setup.full_dynamics. */
+enum bmc_dynamics {
+	/* 0, the default: eq. (8) in full (vx, vy, vz as states, virtual mass) while the drag's
+	 * velocity relaxation is slow (float, the start of the descent), and its singular-
+	 * perturbation reduction while it is fast (ascent, descent): the quasi-steady velocity
+	 * plus the first-order lag m_v dV/dt / (k |V_rel|) from the wind's shear, gradient and
+	 * tendency along the path. ~20 m (median) from BMC_DYN_FULL at a tight tolerance, with a
+	 * tenth of its right-hand-side evaluations. */
+	BMC_DYN_ADAPTIVE = 0,
+	BMC_DYN_FULL = 1,        /* eq. (8) in full throughout: the reference */
+	/* the zeroth order only: horizontal velocity = wind, dvz/dt = 0 (the peers' model; about
+	 * 0.5 km from BMC_DYN_FULL after a 5-hour flight in real winds) */
+	BMC_DYN_QUASI_STEADY = 2
 };
 
 /* The member with the mission's own values. */

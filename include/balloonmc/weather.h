@@ -18,6 +18,13 @@ struct bmc_wx {
 	double temperature_k;
 	double pressure_pa;
 	double density_kgm3;
+	/* Gradients of the sampled field (the interpolation's own, exact for it; 0 where it is
+	 * constant): for the flight's first-order velocity lag and vertical acceleration. */
+	double du_dz, dv_dz;          /* 1/s, at constant position and time */
+	double du_dt, dv_dt;          /* m/s^2, at a fixed point */
+	double du_dlat, dv_dlat;      /* m/s per degree of latitude */
+	double du_dlon, dv_dlon;      /* m/s per degree of longitude */
+	double dtemp_dz;              /* K/m */
 };
 
 /* A per-flight cache of grid indices so consecutive samples skip the searches; zero it to start. */

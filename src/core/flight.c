@@ -11,13 +11,28 @@
  * always opposes the relative motion (with the absolute value a descending balloon would be pushed
  * down by its own drag).
  *
- * Fast mode (the default): the horizontal and vertical velocities relax to their balance in a few
- * seconds (horizontal: m_v/(rho Cd A |V_rel|) ~ 2-10 s; vertical: ~1-5 s), far below the ~100 s steps
- * the rest of the state allows, and an explicit integrator would be held at ~3 tau by them. So the
- * balloon moves with the wind horizontally (as the thesis says in II and III.C) and vz solves (8) with
- * dvz/dt = 0: vz = w + sign(F) sqrt(|F| / (1/2 rho Cd A_top)), F = rho V g - m_total g. The lag this
- * drops is tau * (change of wind) ~ tens of metres over a flight; tests/test_flight.c measures the
- * landing difference against the full 3-D dynamics at a tight tolerance.
+ * Dynamics (bmc_flight_setup.full_dynamics, enum bmc_dynamics). The drag relaxes the velocity to
+ * its balance with the relaxation time tau = m_v / (k |V_rel|), k = 1/2 rho Cd A_top: 2-10 s in
+ * the ascent and the descent, far below the ~100 s steps the rest of the state allows (an explicit
+ * integrator would be held at ~3 tau), but minutes at float, where |V_rel| is small and the balloon
+ * is an underdamped oscillator in the vertical. So the default, BMC_DYN_ADAPTIVE, switches between
+ *  - eq. (8) in full (vx, vy, vz as states) while tau > TAU_UP_S s (until it falls below TAU_DOWN_S):
+ *    the float; and from launch (from rest) and from the cut-down (the payload starts with the
+ *    balloon's velocity) until vz is within SETTLED of its quasi-steady value;
+ *  - its singular-perturbation reduction otherwise: the velocity is the balance of (8) plus the
+ *    first-order correction m_v dV/dt, dV/dt taken along the path: horizontally the wind's rate of
+ *    change (shear times vz, horizontal gradient times the wind, tendency; the weather returns the
+ *    gradients), V = U - m_v dU/dt / (k s); vertically the rate of change of the quasi-steady vz
+ *    (from the gas's heating and expansion, the air's density and gravity; for the parachute the
+ *    deceleration into denser air), in the balance k s (vz - w) = F - m_v dvz/dt. s = |V_rel|
+ *    solves both balances at once in closed form (qs_solve).
+ * Measured on the default mission (real GFS, 200 members varying lift, drag, volume and the wind):
+ * the reduction at a tight tolerance lies 2.4 m (median) from eq. (8) in full at a tight tolerance;
+ * at the default tolerance 19 m median, 43 m 95th percentile, with 300 steps and 2060
+ * right-hand sides a flight (eq. (8) in full: 3240 steps, 20200). BMC_DYN_QUASI_STEADY is the
+ * zeroth order alone (the wind-following model of the peers: 0.5-0.6 km off after 5 h).
+ *
+ * In the zeroth-order model the law k sqrt(v^2 + eps^2) v = F is smooth through F = 0 (the float).
  *
  * Gas energy: dT_g/dt = Q_int/(c_p M) + ((gamma-1)/gamma) (T_g/P) dP/dt with dP/dt = -rho_air g vz.
  * It is eq. (9) rewritten with rho_g = P/(R T_g): (9) gives dT (1 + (gamma-1)) = Q/(c_v M) dt +
@@ -27,8 +42,8 @@
  * Venting (instant model, PHYSICS-REFERENCE 3.1): the free volume M R T_g / P beyond
  * V_max = V_design * volume_factor leaves at once; M = P V_max / (R T_g). Otherwise M is conserved
  * (the valve aside). The film's thermal time constant (~20-60 s) stays in the explicit scheme:
- * measured, the accuracy bound on the step is of the same order in ascent, and the PI controller
- * holds the step at the stability bound at float (see the report for the step counts). */
+ * measured, the accuracy bound on the step is of the same order (the ascent's ~80 s steps are
+ * limited by the film temperature's error, the float's ~60 s steps by vz's). */
 #include "config.h"
 
 #include <math.h>
@@ -56,6 +71,21 @@ enum { LAT, LON, Z, TG, TF, MG, VX, VY, VZ, NSTATE };
 #define EVENT_TOL_S 1e-4
 #define VZ_EPS 0.2             /* m/s: below it the quasi-steady drag law turns linear */
 #define VZ_EPS4 (VZ_EPS * VZ_EPS * VZ_EPS * VZ_EPS)
+/* Adaptive dynamics: the velocity states take over above TAU_UP_S of drag relaxation time and
+ * hand back below TAU_DOWN_S; a transient (launch from rest, the payload's fall from the balloon's speed) keeps the states until
+ * |vz - vz_qs| < SETTLED |vz_qs|. */
+#define TAU_UP_S 20.0
+#define TAU_DOWN_S 10.0
+#define SETTLED 0.01
+/* Error scales (see error_scales) */
+#define SCALE_TGAS_K 30.0
+#define SCALE_TFILM_K 30.0
+#define SCALE_VZ_MS 10.0 /* vz at float is held by the zero-pressure restoring; measured: 1 m/s
+			  * costs 15% more evaluations for 19 -> 13 m median landing error */
+#define SCALE_V_MS 1.0
+/* The reduction runs only while tau < TAU_UP_S, i.e. |V_rel| > m_v / (k TAU_UP_S) (metres per
+ * second): its smoothing speed can be small, it only keeps the formulas finite. */
+#define VZ_EPS_ADAPTIVE 0.01
 
 struct bmc_flight_ws {
 	double hist_t[HIST_CAP], hist_z[HIST_CAP], hist_vz[HIST_CAP];
@@ -70,6 +100,9 @@ struct bmc_track {
 /* What one right-hand-side evaluation also reports. */
 struct aux {
 	double vz, volume, m_eff, t_air, p, rho;
+	double vx, vy;           /* the horizontal velocity used */
+	double tau;              /* the drag's velocity relaxation time m_v / (k |V_rel|), s */
+	double vz_qs;            /* descent with velocity states: the quasi-steady vz */
 };
 
 /* Everything one flight needs; lives on the stack of bmc_flight_run. */
@@ -85,9 +118,15 @@ struct ctx {
 	double t0;                   /* launch time, unix s */
 	double t_ground_k;
 	int gas, kinematic, full, phase, descent, floating_kin, fail;
+	int mode;                    /* enum bmc_dynamics */
+	int dyn;                     /* vx, vy, vz are states now (always with BMC_DYN_FULL) */
+	double cda_descent;          /* the parachute's drag area, set at termination */
+	struct bmc_envelope_bubble bub;
 	double valve_rate;           /* kg/s out while a valve is open */
 	double sun_k;                /* anchor hour of the cached ephemeris */
 	struct bmc_sun sun_a, sun_b;
+	/* per anchor hour: sin and cos of the declination at both ends, the UTC day's start */
+	double sd_a, cd_a, sd_b, cd_b, day0;
 	int rhs_evals;
 	double fail_lat, fail_lon, fail_z, fail_t;
 };
@@ -106,6 +145,21 @@ static const double B1 = 35.0 / 384, B3 = 500.0 / 1113, B4 = 125.0 / 192, B5 = -
 static const double E1 = 71.0 / 57600, E3 = -71.0 / 16695, E4 = 71.0 / 1920, E5 = -17253.0 / 339200,
 		    E6 = 22.0 / 525, E7 = -1.0 / 40;
 
+/* The quasi-steady drag balance k s V_rel = F with s = sqrt(|V_rel|^2 + eps^2): given the vertical
+ * force b (N, up), the horizontal force magnitude a (N) and k (kg/m), returns s and sets *r, the
+ * vertical relative velocity (m/s, up). Closed form: q = |V_rel|^2 solves q (q + eps^2) = (a^2 +
+ * b^2) / k^2. eps > 0 keeps the slope finite through b = 0 (the float). */
+static double
+qs_solve(double kd, double b, double a, double eps, double *r)
+{
+	double x = b / kd, yy = a / kd, q2 = x * x + yy * yy, e2 = eps * eps, q, sp;
+
+	q = 0.5 * (sqrt(e2 * e2 + 4.0 * q2) - e2);
+	sp = sqrt(q + e2);
+	*r = sp > 0 ? x / sp : 0.0;
+	return sp;
+}
+
 static double
 gravity(double z)
 {
@@ -114,24 +168,33 @@ gravity(double z)
 	return BMC_G0 * r * r;
 }
 
-/* sin(solar elevation) at t (s after launch) and the place; the ephemeris is linear between hours. */
+/* sin(solar elevation) at t (s after launch) and the place (sin and cos of its latitude given):
+ * bmc_solar_cos_zenith's formula with the ephemeris (and sin, cos of the declination) linear
+ * between whole hours, the hour angle from the UTC day's start without a fmod. */
 static double
-sun_sin_elv(struct ctx *c, double t, double lat, double lon, double *i0)
+sun_sin_elv(struct ctx *c, double t, double slat, double clat, double lon, double *i0)
 {
-	double ta = c->t0 + t, k = floor(ta / SUN_ANCHOR_S), f;
-	struct bmc_sun s;
+	double ta = c->t0 + t, k = floor(ta / SUN_ANCHOR_S), f, eot, dist, sd, cd, ha;
 
 	if (k != c->sun_k) {
 		bmc_solar_ephemeris(k * SUN_ANCHOR_S, &c->sun_a);
 		bmc_solar_ephemeris((k + 1) * SUN_ANCHOR_S, &c->sun_b);
+		c->sd_a = sin(c->sun_a.declination_rad);
+		c->cd_a = cos(c->sun_a.declination_rad);
+		c->sd_b = sin(c->sun_b.declination_rad);
+		c->cd_b = cos(c->sun_b.declination_rad);
+		c->day0 = 86400.0 * floor(k * SUN_ANCHOR_S / 86400.0);
 		c->sun_k = k;
 	}
 	f = ta / SUN_ANCHOR_S - k;
-	s.declination_rad = c->sun_a.declination_rad + f * (c->sun_b.declination_rad - c->sun_a.declination_rad);
-	s.eot_min = c->sun_a.eot_min + f * (c->sun_b.eot_min - c->sun_a.eot_min);
-	s.distance_au = c->sun_a.distance_au + f * (c->sun_b.distance_au - c->sun_a.distance_au);
-	*i0 = bmc_solar_flux_toa(&s);
-	return bmc_solar_cos_zenith(&s, ta, lat, lon);
+	eot = c->sun_a.eot_min + f * (c->sun_b.eot_min - c->sun_a.eot_min);
+	dist = c->sun_a.distance_au + f * (c->sun_b.distance_au - c->sun_a.distance_au);
+	sd = c->sd_a + f * (c->sd_b - c->sd_a);
+	cd = c->cd_a + f * (c->cd_b - c->cd_a);
+	*i0 = BMC_SOLAR_CONSTANT / (dist * dist);
+	/* true solar time in minutes / 4 - 180 = the hour angle in degrees */
+	ha = (((ta - c->day0) / 60.0 + eot + 4.0 * lon) / 4.0 - 180.0) * (BMC_PI / 180.0);
+	return slat * sd + clat * cd * cos(ha);
 }
 
 /* The right-hand side; returns nonzero when the weather cannot be sampled. */
@@ -145,7 +208,9 @@ rhs(struct ctx *c, double t, const double *y, double *f, struct aux *ax)
 	struct bmc_thermal_air air;
 	struct bmc_thermal_geom tg;
 	struct bmc_thermal_q q;
-	double g, vx, vy, vz, v, x, vfree, meff, mtot, fnet, kd, i0, sin_elv, dpdt, speed, mass, cda;
+	double g, vx, vy, vz, v, x, vfree, meff, mtot, fnet, kd, i0, sin_elv, dpdt, speed, mass, cda, mv;
+	double klat, klon, slat, clat;
+	int reduce = 0;
 	int i;
 
 	c->rhs_evals++;
@@ -167,25 +232,54 @@ rhs(struct ctx *c, double t, const double *y, double *f, struct aux *ax)
 	ax->m_eff = y[MG];
 	ax->volume = 0.0;
 
+	/* bmc_geo_rates's radii of curvature, with the latitude's sine and cosine kept for the Sun */
+	{
+		double e2 = BMC_WGS84_F * (2.0 - BMC_WGS84_F), w2, w, rn, rm;
+
+		slat = sin(y[LAT] * (BMC_PI / 180.0));
+		clat = cos(y[LAT] * (BMC_PI / 180.0));
+		w2 = 1.0 - e2 * slat * slat;
+		w = sqrt(w2);
+		rn = BMC_WGS84_A / w;
+		rm = BMC_WGS84_A * (1.0 - e2) / (w2 * w);
+		klat = (180.0 / BMC_PI) / (rm + y[Z]);
+		klon = (180.0 / BMC_PI) / ((rn + y[Z]) * (fabs(clat) < 1e-12 ? 1e-12 : clat));
+	}
 	if (c->descent) {
 		mass = c->m_payload;
-		if (c->full) {
-			cda = bmc_descent_drag_area(m, mass);
+		cda = c->cda_descent;
+		kd = 0.5 * wx.density_kgm3 * cda;
+		if (c->dyn) {
 			vx = y[VX] - wx.u_ms;
 			vy = y[VY] - wx.v_ms;
 			vz = y[VZ] - wx.w_ms;
 			speed = sqrt(vx * vx + vy * vy + vz * vz);
-			kd = 0.5 * wx.density_kgm3 * cda * speed / mass;
-			f[VX] = -kd * vx;
-			f[VY] = -kd * vy;
-			f[VZ] = -g - kd * vz;
+			f[VX] = -kd * speed * vx / mass;
+			f[VY] = -kd * speed * vy / mass;
+			f[VZ] = -g - kd * speed * vz / mass;
+			ax->tau = mass / (kd * (speed > 1e-3 ? speed : 1e-3));
+			ax->vz_qs = wx.w_ms - sqrt(mass * g / kd);
 			vx = y[VX];
 			vy = y[VY];
 			vz = y[VZ];
-		} else {
+		} else if (c->mode == BMC_DYN_QUASI_STEADY) {
 			vx = wx.u_ms;
 			vy = wx.v_ms;
 			vz = wx.w_ms - bmc_descent_speed(m, mass, wx.density_kgm3, g);
+		} else {
+			/* First order: the terminal speed vt ~ sqrt(g / rho) falls with height, so the
+			 * payload decelerates by vz dvt/dz; the horizontal lag follows the wind. */
+			double vt = sqrt(mass * g / kd), vz0 = wx.w_ms - vt, dlnrho, az, ahx, ahy, r;
+
+			dlnrho = -g / (BMC_R_AIR * wx.temperature_k) - wx.dtemp_dz / wx.temperature_k;
+			az = -vt * 0.5 * (-2.0 / (BMC_R0_EARTH + y[Z]) - dlnrho) * vz0;
+			ahx = wx.du_dt + wx.du_dz * vz0 + wx.du_dlat * klat * wx.v_ms + wx.du_dlon * klon * wx.u_ms;
+			ahy = wx.dv_dt + wx.dv_dz * vz0 + wx.dv_dlat * klat * wx.v_ms + wx.dv_dlon * klon * wx.u_ms;
+			speed = qs_solve(kd, -mass * (g + az), mass * sqrt(ahx * ahx + ahy * ahy), 0.0, &r);
+			vz = wx.w_ms + r;
+			vx = wx.u_ms - mass * ahx / (kd * speed);
+			vy = wx.v_ms - mass * ahy / (kd * speed);
+			ax->tau = mass / (kd * speed);
 		}
 		goto kinematics;
 	}
@@ -207,21 +301,39 @@ rhs(struct ctx *c, double t, const double *y, double *f, struct aux *ax)
 	}
 	ax->m_eff = meff;
 	ax->volume = v;
-	bmc_envelope_geometry(c->env, c->volume_factor, v, &geo);
+	bmc_envelope_bubble_geometry(&c->bub, v, &geo);
 	mtot = c->m_film + c->m_payload + meff;
 	fnet = (wx.density_kgm3 * v - mtot) * g;          /* (5) minus the weight */
 	kd = 0.5 * wx.density_kgm3 * c->cd * geo.top_area_m2; /* drag = kd |V_rel| V_rel, (4) */
-	if (c->full) {
-		double mv = mtot + c->cvm * wx.density_kgm3 * v; /* (7) */
+	mv = mtot + c->cvm * wx.density_kgm3 * v; /* (7) */
+	if (c->dyn) {
 		double rx = wx.u_ms - y[VX], ry = wx.v_ms - y[VY], rz = wx.w_ms - y[VZ];
 
 		speed = sqrt(rx * rx + ry * ry + rz * rz);
 		f[VX] = kd * speed * rx / mv;                  /* (8) with the signed components */
 		f[VY] = kd * speed * ry / mv;
 		f[VZ] = (fnet + kd * speed * rz) / mv;
+		ax->tau = mv / (kd * (speed > 1e-3 ? speed : 1e-3));
+		if (c->mode == BMC_DYN_ADAPTIVE) {
+			double r0;
+
+			qs_solve(kd, fnet, 0.0, VZ_EPS_ADAPTIVE, &r0);
+			ax->vz_qs = wx.w_ms + r0;
+		}
 		vx = y[VX];
 		vy = y[VY];
 		vz = y[VZ];
+	} else if (c->mode != BMC_DYN_QUASI_STEADY) {
+		/* The singular-perturbation reduction of (8): V_rel = m_v dV/dt / (k s) with dV/dt
+		 * the wind's rate of change along the path to first order (shear times vz, the
+		 * horizontal gradient times the wind, the tendency). */
+		double r;
+
+		speed = qs_solve(kd, fnet, 0.0, VZ_EPS_ADAPTIVE, &r);
+		vz = wx.w_ms + r;     /* zeroth order; refined after the heat flows */
+		vx = wx.u_ms;
+		vy = wx.v_ms;
+		reduce = 1;
 	} else {
 		vx = wx.u_ms;
 		vy = wx.v_ms;
@@ -234,7 +346,7 @@ rhs(struct ctx *c, double t, const double *y, double *f, struct aux *ax)
 	}
 
 	/* Thermal model, (9)-(10) and Appendix B. */
-	sin_elv = sun_sin_elv(c, t, y[LAT], y[LON], &i0);
+	sin_elv = sun_sin_elv(c, t, slat, clat, y[LON], &i0);
 	bmc_thermal_radiation(sin_elv, i0, wx.pressure_pa, y[Z], m->environment.albedo,
 			      m->environment.ground_emissivity, c->t_ground_k, &rad);
 	air.t_air_k = wx.temperature_k;
@@ -253,12 +365,49 @@ rhs(struct ctx *c, double t, const double *y, double *f, struct aux *ax)
 	bmc_thermal_fluxes(&c->film, &rad, &air, &tg, y[TF], y[TG], &q);
 	f[TF] = q.film_net / (c->film.c_f * c->m_film);
 	dpdt = -wx.density_kgm3 * g * vz;
+	if (reduce) {
+		/* First order of the reduction. The vertical: m_v dvz/dt with dvz/dt the rate of
+		 * change of the quasi-steady r = sign(F) sqrt(|F| / k) along the path: from
+		 * r |r| = F / k, dr/dt = (dF/dt - F dln k/dt) / (2 k |r|), with dF/dt from the gas's
+		 * temperature (heat flow and adiabatic expansion), the air's density and gravity.
+		 * The horizontal: V = U - m_v dU/dt / (k s). */
+		double rt = wx.temperature_k, vz0 = vz, r, ahx, ahy;
+		double dlnp = -g * vz0 / (BMC_R_AIR * rt);
+		double dlnt = wx.dtemp_dz * vz0 / rt;
+		double dlntg = q.in / (c->cp_gas * meff * y[TG]) + (c->gamma - 1.0) / c->gamma * dlnp;
+		double dlnrho = dlnp - dlnt, dlng = -2.0 * vz0 / (BMC_R0_EARTH + y[Z]);
+		double bm = wx.density_kgm3 * v, dbm, dmg, dlnv, dlnk, dfdt, az;
+
+		if (vfree > c->vmax) {
+			dlnv = 0.0;
+			dbm = bm * dlnrho;
+			dmg = meff * (dlnp - dlntg);
+		} else {
+			dlnv = dlntg - dlnp;
+			dbm = bm * (dlntg - dlnt);
+			dmg = 0.0;
+		}
+		dlnk = dlnrho + (geo.max_radius_m < c->bub.r_full_m ? 2.0 / 3.0 * dlnv : 0.0);
+		dfdt = g * (dbm - dmg) + fnet * dlng;
+		az = (dfdt - fnet * dlnk) / (2.0 * kd * speed);
+		ahx = wx.du_dt + wx.du_dz * vz0 + wx.du_dlat * klat * wx.v_ms + wx.du_dlon * klon * wx.u_ms;
+		ahy = wx.dv_dt + wx.dv_dz * vz0 + wx.dv_dlat * klat * wx.v_ms + wx.dv_dlon * klon * wx.u_ms;
+		speed = qs_solve(kd, fnet - mv * az, mv * sqrt(ahx * ahx + ahy * ahy), VZ_EPS_ADAPTIVE, &r);
+		vz = wx.w_ms + r;
+		vx = wx.u_ms - mv * ahx / (kd * speed);
+		vy = wx.v_ms - mv * ahy / (kd * speed);
+		ax->tau = mv / (kd * speed);
+		dpdt = -wx.density_kgm3 * g * vz;
+	}
 	f[TG] = q.in / (c->cp_gas * meff) + (c->gamma - 1.0) / c->gamma * y[TG] / wx.pressure_pa * dpdt;
 	f[MG] = y[MG] > 0 ? -c->valve_rate : 0.0;
 
 kinematics:
 	ax->vz = vz;
-	bmc_geo_rates(y[LAT], y[Z], vx, vy, &f[LAT], &f[LON]);
+	ax->vx = vx;
+	ax->vy = vy;
+	f[LAT] = klat * vy;
+	f[LON] = klon * vx;
 	f[Z] = vz;
 	return 0;
 }
@@ -495,8 +644,10 @@ ground_at(const struct ctx *c, int orography, double lat, double lon)
 }
 
 /* Per-component error scales: a tolerance of rtol means about rtol * 1 km in position, rtol * 30 K
- * in temperature and rtol / 10 times the launch gas mass per step (with flight.rtol = 1e-4: 10 cm,
- * 3 mK); measured, this keeps the landing within ~20 m of a 100x tighter run. */
+ * in temperature, rtol / 10 times the launch gas mass, rtol * 1 m/s in the horizontal and
+ * rtol * 10 m/s in the vertical velocity per step (with flight.rtol = 1e-4: 10 cm, 3 mK, 0.1 and
+ * 1 mm/s); measured, this keeps the landing within ~20 m (median) of a 1000x tighter run of eq. (8)
+ * in full. */
 static void
 error_scales(const struct ctx *c, double rtol, double lat, double m0, double *sc, int *n_act)
 {
@@ -508,13 +659,14 @@ error_scales(const struct ctx *c, double rtol, double lat, double m0, double *sc
 	sc[Z] = rtol * 1e3;
 	*n_act = 3;
 	if (!c->descent && !c->kinematic) {
-		sc[TG] = rtol * 30.0;
-		sc[TF] = rtol * 30.0;
+		sc[TG] = rtol * SCALE_TGAS_K;
+		sc[TF] = rtol * SCALE_TFILM_K;
 		sc[MG] = rtol * 0.1 * m0;
 		*n_act += 3;
 	}
-	if (c->full) {
-		sc[VX] = sc[VY] = sc[VZ] = rtol * 1.0;
+	if (c->dyn) {
+		sc[VX] = sc[VY] = rtol * SCALE_V_MS;
+		sc[VZ] = rtol * SCALE_VZ_MS;
 		*n_act += 3;
 	}
 }
@@ -547,7 +699,11 @@ bmc_flight_run(const struct bmc_flight_setup *s, const struct bmc_member *mem,
 	c.pert = pert;
 	c.t0 = m->launch.time;
 	c.kinematic = m->balloon.model == BMC_MODEL_KINEMATIC;
-	c.full = s->full_dynamics && !c.kinematic;
+	c.mode = c.kinematic ? BMC_DYN_QUASI_STEADY : s->full_dynamics;
+	if (c.mode != BMC_DYN_FULL && c.mode != BMC_DYN_QUASI_STEADY)
+		c.mode = BMC_DYN_ADAPTIVE;
+	c.full = c.mode == BMC_DYN_FULL;
+	c.dyn = c.full || c.mode == BMC_DYN_ADAPTIVE; /* the launch from rest */
 	c.sun_k = -1e300;
 	c.gas = m->balloon.gas;
 	if (c.gas == BMC_GAS_HYDROGEN) {
@@ -579,8 +735,10 @@ bmc_flight_run(const struct bmc_flight_setup *s, const struct bmc_member *mem,
 		c.cd = mem->drag_coefficient;
 		c.cvm = m->balloon.virtual_mass_coefficient;
 		c.m_film = s->envelope->envelope_mass_kg;
+		bmc_envelope_bubble_init(s->envelope, mem->volume_factor, &c.bub);
 	}
 	c.m_payload = m->balloon.payload_mass_kg;
+	c.cda_descent = bmc_descent_drag_area(m, c.m_payload);
 	bmc_weather_extent(c.w, &ext);
 	orography = ext.gridded && ext.has_orography;
 
@@ -630,7 +788,7 @@ bmc_flight_run(const struct bmc_flight_setup *s, const struct bmc_member *mem,
 		res->end = BMC_END_LEFT_DATA;
 		return BMC_EFAIL;
 	}
-	if (!c.kinematic && !(ax.vz > wx.w_ms) && !(c.full && f[VZ] > 0)) {
+	if (!c.kinematic && !(ax.vz > wx.w_ms) && !(c.dyn && f[VZ] > 0)) {
 		bmc_cause_set(cause, "the balloon has no lift at launch: %.3g kg of gas (free lift %.3g) in "
 			      "%.4g m^3 does not carry the %.4g kg it must lift.", y[MG], mem->free_lift,
 			      ax.volume, c.m_film + c.m_payload + y[MG]);
@@ -645,7 +803,7 @@ bmc_flight_run(const struct bmc_flight_setup *s, const struct bmc_member *mem,
 	zmax = y[Z];
 	tmax_alt = 0;
 	res->termination_time_s = NAN;
-	h = c.full ? 0.5 : 2.0;
+	h = c.dyn ? 0.5 : 2.0;
 	error_scales(&c, rtol, y[LAT], m0, sc, &n_act);
 
 	for (;;) {
@@ -706,10 +864,12 @@ bmc_flight_run(const struct bmc_flight_setup *s, const struct bmc_member *mem,
 			}
 			continue;
 		}
-		reject_run = 0;
 		hnew = h * (err > 0 ? 0.9 * pow(err, -0.17) * pow(errold, 0.04) : 5.0);
 		if (hnew > 5 * h)
 			hnew = 5 * h;
+		if (reject_run > 0 && hnew > h)
+			hnew = h; /* no growth right after a rejection (Hairer & Wanner's DOPRI5) */
+		reject_run = 0;
 		if (hnew < 0.2 * h)
 			hnew = 0.2 * h;
 		errold = err > 1e-4 ? err : 1e-4;
@@ -878,8 +1038,17 @@ bmc_flight_run(const struct bmc_flight_setup *s, const struct bmc_member *mem,
 				res->termination_lon = y[LON];
 				res->termination_alt_m = y[Z];
 				c.descent = 1;
-				if (c.full)
+				c.cda_descent = bmc_descent_drag_area(m, c.m_payload);
+				if (c.dyn) {
 					y[VZ] = f[Z];
+				} else if (c.mode == BMC_DYN_ADAPTIVE) {
+					/* the payload starts from the balloon's velocity: the first
+					 * seconds of the fall need the velocity states */
+					y[VX] = ax.vx;
+					y[VY] = ax.vy;
+					y[VZ] = ax.vz;
+					c.dyn = 1;
+				}
 			}
 			error_scales(&c, rtol, y[LAT], m0, sc, &n_act);
 			rhs(&c, t, y, f, &ax);
@@ -925,6 +1094,29 @@ bmc_flight_run(const struct bmc_flight_setup *s, const struct bmc_member *mem,
 			if (changed) {
 				rhs(&c, t, y, f, &ax);
 				h = h < 5.0 ? h : 5.0;
+			}
+		}
+		/* Adaptive dynamics: velocity states while the drag's relaxation is slow, the
+		 * reduction while it is fast (hysteresis between the two thresholds); in the
+		 * descent, the states until the fall has reached its quasi-steady speed. */
+		if (c.mode == BMC_DYN_ADAPTIVE && !c.kinematic) {
+			int sw = 0;
+
+			if (c.dyn && ax.tau < TAU_DOWN_S &&
+			    fabs(y[VZ] - ax.vz_qs) < SETTLED * fmax(fabs(ax.vz_qs), 0.1)) {
+				c.dyn = 0;
+				sw = 1;
+			} else if (!c.dyn && !c.descent && ax.tau > TAU_UP_S) {
+				y[VX] = ax.vx;
+				y[VY] = ax.vy;
+				y[VZ] = ax.vz;
+				c.dyn = 1;
+				sw = 1;
+			}
+			if (sw) {
+				error_scales(&c, rtol, y[LAT], m0, sc, &n_act);
+				rhs(&c, t, y, f, &ax);
+				h = fmin(h, c.dyn ? 3.0 * ax.tau : h);
 			}
 		}
 	}

@@ -114,8 +114,8 @@ int
 bmc_weather_sample(const bmc_weather *w, const bmc_wind_pert *pert, struct bmc_wx_cursor *cur,
 		   double lat, double lon, double z_m, double t, struct bmc_wx *out)
 {
-	struct bmc_atm a;
-	double du = 0.0, dv = 0.0;
+	struct bmc_atm a, a1;
+	double du = 0.0, dv = 0.0, grad[6] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
 
 	if (w->kind == BMC_WK_GRID)
 		return bmc_grid_sample(w->grid, pert, cur, lat, lon, z_m, t, out);
@@ -123,7 +123,17 @@ bmc_weather_sample(const bmc_weather *w, const bmc_wind_pert *pert, struct bmc_w
 	    bmc_atm_standard(z_m, &a) != 0)
 		return BMC_EFAIL;
 	if (pert != NULL && pert->drawn && pert->mode != BMC_WIND_ENSEMBLE)
-		bmc_wind_pert_eval(pert, lat, lon, z_m, &du, &dv);
+		bmc_wind_pert_eval_grad(pert, lat, lon, z_m, &du, &dv, grad);
+	/* the lapse rate over 10 m (the layers are linear in geopotential height) */
+	out->dtemp_dz = bmc_atm_standard(z_m + 10.0, &a1) == 0 ?
+			(a1.temperature_k - a.temperature_k) / 10.0 : 0.0;
+	out->du_dz = grad[0];
+	out->dv_dz = grad[1];
+	out->du_dlat = grad[2];
+	out->dv_dlat = grad[3];
+	out->du_dlon = grad[4];
+	out->dv_dlon = grad[5];
+	out->du_dt = out->dv_dt = 0.0;
 	out->u_ms = w->wind_east_ms + du;
 	out->v_ms = w->wind_north_ms + dv;
 	out->w_ms = 0.0;
@@ -256,6 +266,11 @@ bmc_weather_explain(const bmc_weather *w, double lat, double lon, double z_m, do
 	if (!(z_m >= -2000.0 && z_m <= 200000.0)) {
 		bmc_cause_set(cause, "the altitude %g m is outside the weather model's range, -2 km to "
 			      "200 km.", z_m);
+		return;
+	}
+	if (isfinite(lat) && fabs(lat) >= 90.0 && isfinite(lon)) {
+		bmc_cause_set(cause, "the flight reached the %s pole (%g N %g E); a track across the "
+			      "pole is not modelled.", lat > 0 ? "north" : "south", lat, lon);
 		return;
 	}
 	if (!(lat >= -90.0 && lat <= 90.0) || !isfinite(lon)) {

@@ -14,6 +14,8 @@
 /* One column's values at a height. */
 struct colv {
 	double lnp, t, u, v, w;
+	double dudz, dvdz, dtdz;  /* along the column */
+	double dudx, dvdx, dudy, dvdy; /* slice only: per unit of the cell fractions fx, fy */
 };
 
 /* The standard atmosphere at the sample's height, computed at most once per sample. */
@@ -111,6 +113,7 @@ column(const struct bmc_grid *g, const float *blk, const float *ext, double z, i
 		o->u = top[BMC_GF_U] + (du ? du[n - 1] : 0.0f);
 		o->v = top[BMC_GF_V] + (dv ? dv[n - 1] : 0.0f);
 		o->w = top[BMC_GF_W];
+		o->dudz = o->dvdz = o->dtdz = 0.0;
 		*kg = n - 2;
 		return;
 	}
@@ -120,12 +123,21 @@ column(const struct bmc_grid *g, const float *blk, const float *ext, double z, i
 		stdz_get(sz);
 		o->t = blk[BMC_GF_T] + (sz->t - ext[0]);
 		o->lnp = g->lnp[0] + (sz->lnp - ext[1]);
-		a = blk[BMC_GF_Z] > ground ? (z - ground) / (blk[BMC_GF_Z] - ground) : 0.0;
+		/* Where the lowest level lies under the node's ground (extrapolated under a
+		 * mountain) its wind is held below it: the column stays continuous there. */
+		a = blk[BMC_GF_Z] > ground ? (z - ground) / (blk[BMC_GF_Z] - ground) : 1.0;
 		if (a < 0.0)
 			a = 0.0;
 		o->u = a * (blk[BMC_GF_U] + (du ? du[0] : 0.0f));
 		o->v = a * (blk[BMC_GF_V] + (dv ? dv[0] : 0.0f));
 		o->w = a * blk[BMC_GF_W];
+		if (a > 0.0 && blk[BMC_GF_Z] > ground) {
+			o->dudz = (blk[BMC_GF_U] + (du ? du[0] : 0.0f)) / (blk[BMC_GF_Z] - ground);
+			o->dvdz = (blk[BMC_GF_V] + (dv ? dv[0] : 0.0f)) / (blk[BMC_GF_Z] - ground);
+		} else {
+			o->dudz = o->dvdz = 0.0;
+		}
+		o->dtdz = -0.0065; /* the standard troposphere's lapse rate, as the extension */
 		*kg = 0;
 		return;
 	}
@@ -139,15 +151,21 @@ column(const struct bmc_grid *g, const float *blk, const float *ext, double z, i
 	*kg = k;
 	l0 = blk + (size_t)k * BMC_GF_N;
 	l1 = l0 + BMC_GF_N;
-	f = (z - l0[BMC_GF_Z]) / (l1[BMC_GF_Z] - l0[BMC_GF_Z]);
+	a = 1.0 / (l1[BMC_GF_Z] - l0[BMC_GF_Z]);
+	f = (z - l0[BMC_GF_Z]) * a;
 	o->lnp = g->lnp[k] + f * (g->lnp[k + 1] - g->lnp[k]);
 	o->t = l0[BMC_GF_T] + f * (l1[BMC_GF_T] - l0[BMC_GF_T]);
 	o->u = l0[BMC_GF_U] + f * (l1[BMC_GF_U] - l0[BMC_GF_U]);
 	o->v = l0[BMC_GF_V] + f * (l1[BMC_GF_V] - l0[BMC_GF_V]);
 	o->w = l0[BMC_GF_W] + f * (l1[BMC_GF_W] - l0[BMC_GF_W]);
+	o->dudz = (l1[BMC_GF_U] - l0[BMC_GF_U]) * a;
+	o->dvdz = (l1[BMC_GF_V] - l0[BMC_GF_V]) * a;
+	o->dtdz = (l1[BMC_GF_T] - l0[BMC_GF_T]) * a;
 	if (du != NULL) {
 		o->u += du[k] + f * (du[k + 1] - du[k]);
 		o->v += dv[k] + f * (dv[k + 1] - dv[k]);
+		o->dudz += (du[k + 1] - du[k]) * a;
+		o->dvdz += (dv[k + 1] - dv[k]) * a;
 	}
 }
 
@@ -175,20 +193,21 @@ slice(const struct bmc_grid *g, const struct bmc_wind_pert *p, int it, int im, i
 	const size_t base = ((size_t)it * g->nmem + im) * g->nlat;
 	const int jj[4] = { j, j, j + 1, j + 1 }, ii[4] = { i, i1, i, i1 };
 	const double wgt[4] = { (1 - fy) * (1 - fx), (1 - fy) * fx, fy * (1 - fx), fy * fx };
+	/* the weights' derivatives in fx and fy, for the horizontal gradients */
+	const double gx[4] = { -(1 - fy), 1 - fy, -fy, fy }, gy[4] = { -(1 - fx), -fx, 1 - fx, fx };
 	int c, k0 = *kg, k, first = 1;
 	struct colv cv;
 
 	o->lnp = o->t = o->u = o->v = o->w = 0.0;
+	o->dudz = o->dvdz = o->dtdz = o->dudx = o->dvdx = o->dudy = o->dvdy = 0.0;
 	for (c = 0; c < 4; c++) {
 		size_t node = (base + jj[c]) * g->nlon + ii[c];
 		const float *du = NULL, *dv = NULL;
 		double ground = g->orog ? g->orog[(size_t)jj[c] * g->nlon + ii[c]] : 0.0;
 
-		if (wgt[c] == 0.0)
-			continue;
 		if (p != NULL && p->on_grid && p->drawn) {
 			du = pert_node(g, p, jj[c], ii[c], p->du);
-			dv = du ? pert_node(g, p, jj[c], ii[c], p->dv) : NULL;
+			dv = du ? p->dv + (du - p->du) : NULL; /* the same layout */
 		}
 		k = k0;
 		column(g, g->col + node * nb, g->ext + node * 4, z, &k, du, dv, ground, sz, &cv);
@@ -200,6 +219,13 @@ slice(const struct bmc_grid *g, const struct bmc_wind_pert *p, int it, int im, i
 		o->u += wgt[c] * cv.u;
 		o->v += wgt[c] * cv.v;
 		o->w += wgt[c] * cv.w;
+		o->dudz += wgt[c] * cv.dudz;
+		o->dvdz += wgt[c] * cv.dvdz;
+		o->dtdz += wgt[c] * cv.dtdz;
+		o->dudx += gx[c] * cv.u;
+		o->dvdx += gx[c] * cv.v;
+		o->dudy += gy[c] * cv.u;
+		o->dvdy += gy[c] * cv.v;
 	}
 }
 
@@ -211,7 +237,7 @@ bmc_grid_sample(const struct bmc_grid *g, const struct bmc_wind_pert *p, struct 
 	struct stdz sz = { 0 };
 	struct colv a, b;
 	int j, i, i1, it = 0, im, kg;
-	double fy, fx, wt = 0.0;
+	double fy, fx, wt = 0.0, dudt = 0.0, dvdt = 0.0;
 
 	if (cur == NULL)
 		cur = &local;
@@ -237,21 +263,46 @@ bmc_grid_sample(const struct bmc_grid *g, const struct bmc_wind_pert *p, struct 
 	sz.z = z_m;
 	kg = cur->valid ? cur->ilev_lo : 0;
 	slice(g, p, it, im, j, i, i1, fy, fx, z_m, &kg, &sz, &a);
-	if (wt > 0.0) {
+	if (g->ntime > 1) {
+		/* the next time too (also at wt = 0, for the time tendency) */
 		slice(g, p, it + 1, im, j, i, i1, fy, fx, z_m, &kg, &sz, &b);
+		dudt = (b.u - a.u) / (g->times[it + 1] - g->times[it]);
+		dvdt = (b.v - a.v) / (g->times[it + 1] - g->times[it]);
 		a.lnp += wt * (b.lnp - a.lnp);
 		a.t += wt * (b.t - a.t);
 		a.u += wt * (b.u - a.u);
 		a.v += wt * (b.v - a.v);
 		a.w += wt * (b.w - a.w);
+		a.dudz += wt * (b.dudz - a.dudz);
+		a.dvdz += wt * (b.dvdz - a.dvdz);
+		a.dtdz += wt * (b.dtdz - a.dtdz);
+		a.dudx += wt * (b.dudx - a.dudx);
+		a.dvdx += wt * (b.dvdx - a.dvdx);
+		a.dudy += wt * (b.dudy - a.dudy);
+		a.dvdy += wt * (b.dvdy - a.dvdy);
 	}
+	out->du_dlat = a.dudy / g->dlat;
+	out->dv_dlat = a.dvdy / g->dlat;
+	out->du_dlon = a.dudx / g->dlon;
+	out->dv_dlon = a.dvdx / g->dlon;
 	if (p != NULL && !p->on_grid && p->drawn && p->mode != BMC_WIND_ENSEMBLE) {
-		double du, dv;
+		double du, dv, grad[6];
 
-		bmc_wind_pert_eval(p, lat, lon, z_m, &du, &dv);
+		bmc_wind_pert_eval_grad(p, lat, lon, z_m, &du, &dv, grad);
 		a.u += du;
 		a.v += dv;
+		a.dudz += grad[0];
+		a.dvdz += grad[1];
+		out->du_dlat += grad[2];
+		out->dv_dlat += grad[3];
+		out->du_dlon += grad[4];
+		out->dv_dlon += grad[5];
 	}
+	out->du_dz = a.dudz;
+	out->dv_dz = a.dvdz;
+	out->du_dt = dudt;
+	out->dv_dt = dvdt;
+	out->dtemp_dz = a.dtdz;
 	cur->ilat = j;
 	cur->ilon = i;
 	cur->itime = it;

@@ -379,11 +379,21 @@ void
 bmc_wind_pert_eval(const struct bmc_wind_pert *p, double lat, double lon, double z_m, double *du,
 		   double *dv)
 {
+	bmc_wind_pert_eval_grad(p, lat, lon, z_m, du, dv, NULL);
+}
+
+void
+bmc_wind_pert_eval_grad(const struct bmc_wind_pert *p, double lat, double lon, double z_m,
+			double *du, double *dv, double *grad)
+{
+	int inside_z = 0, inside_y, inside_x;
 	double y = (lat - p->lat0) / p->dlat, d, x, fz, fy, fx;
 	int j, i, k, lo, hi;
 	const int clamp = p->mode == BMC_WIND_CORRELATED;
 
 	*du = *dv = 0.0;
+	if (grad != NULL)
+		grad[0] = grad[1] = grad[2] = grad[3] = grad[4] = grad[5] = 0.0;
 	d = fmod(lon - p->lon0, 360.0);
 	if (d < 0.0)
 		d += 360.0;
@@ -392,6 +402,8 @@ bmc_wind_pert_eval(const struct bmc_wind_pert *p, double lat, double lon, double
 		x -= 360.0 / p->dlon; /* west of the box */
 	if (!clamp && (y < -1e-9 || y > p->nj - 1 + 1e-9 || x < -1e-9 || x > p->ni - 1 + 1e-9))
 		return; /* paper: no perturbation outside the box */
+	inside_y = y > 0.0 && y < p->nj - 1;
+	inside_x = x > 0.0 && x < p->ni - 1;
 	y = fmin(fmax(y, 0.0), p->nj - 1);
 	x = fmin(fmax(x, 0.0), p->ni - 1);
 	j = (int)y;
@@ -422,6 +434,7 @@ bmc_wind_pert_eval(const struct bmc_wind_pert *p, double lat, double lon, double
 		}
 		k = lo;
 		fz = (z_m - p->zk[k]) / (p->zk[k + 1] - p->zk[k]);
+		inside_z = 1;
 	}
 	{
 		const size_t nk = (size_t)p->nk;
@@ -434,5 +447,28 @@ bmc_wind_pert_eval(const struct bmc_wind_pert *p, double lat, double lon, double
 		*du = TRI(p->du);
 		*dv = TRI(p->dv);
 #undef TRI
+		if (grad != NULL) {
+			/* d/dfz, d/dfy, d/dfx of the trilinear form, then per metre and per degree */
+			const double gy0 = -(1 - fx), gy1 = -fx, gy2 = 1 - fx, gy3 = fx;
+			const double gx0 = -(1 - fy), gx1 = 1 - fy, gx2 = -fy, gx3 = fy;
+			const double dz = p->zk[k + 1] - p->zk[k];
+#define BIL(a, o, w0, w1, w2, w3) ((w0) * (a)[c00 + (o)] + (w1) * (a)[c01 + (o)] + \
+				   (w2) * (a)[c10 + (o)] + (w3) * (a)[c11 + (o)])
+#define LEVZ(a, w0, w1, w2, w3) ((1 - fz) * BIL(a, 0, w0, w1, w2, w3) + fz * BIL(a, 1, w0, w1, w2, w3))
+			if (inside_z) {
+				grad[0] = (BIL(p->du, 1, w00, w01, w10, w11) - BIL(p->du, 0, w00, w01, w10, w11)) / dz;
+				grad[1] = (BIL(p->dv, 1, w00, w01, w10, w11) - BIL(p->dv, 0, w00, w01, w10, w11)) / dz;
+			}
+			if (inside_y) {
+				grad[2] = LEVZ(p->du, gy0, gy1, gy2, gy3) / p->dlat;
+				grad[3] = LEVZ(p->dv, gy0, gy1, gy2, gy3) / p->dlat;
+			}
+			if (inside_x) {
+				grad[4] = LEVZ(p->du, gx0, gx1, gx2, gx3) / p->dlon;
+				grad[5] = LEVZ(p->dv, gx0, gx1, gx2, gx3) / p->dlon;
+			}
+#undef LEVZ
+#undef BIL
+		}
 	}
 }

@@ -82,5 +82,9 @@ int bmc_grid_ground(const struct bmc_grid *g, double lat, double lon, double *gr
 /* The perturbation of a synthetic lattice at a point (added to u, v). */
 void bmc_wind_pert_eval(const struct bmc_wind_pert *p, double lat, double lon, double z_m,
 			double *du, double *dv);
+/* The same with the gradients of the interpolation (grad may be NULL): du/dz, dv/dz (1/s),
+ * du/dlat, dv/dlat, du/dlon, dv/dlon (m/s per degree); 0 where the field is held constant. */
+void bmc_wind_pert_eval_grad(const struct bmc_wind_pert *p, double lat, double lon, double z_m,
+			     double *du, double *dv, double *grad);
 
 #endif
