@@ -31,6 +31,10 @@ struct bmc_envelope {
 	double profile_z_m[BMC_ENVELOPE_PROFILE_N];
 };
 
+struct bmc_mission;
+
+/* The spec of the mission's balloon ([balloon] payload, film, float altitude, free lift, gas). */
+void bmc_envelope_spec_from_mission(const struct bmc_mission *m, struct bmc_envelope_spec *spec);
 /* Solves eqs. (1)-(2) by shooting on (l_s, theta0) and fills env. */
 int bmc_envelope_design(const struct bmc_envelope_spec *spec, struct bmc_envelope *env, char **cause);
 /* Helium mass whose net lift is (1 + free_lift) times the gross weight: rho_air/rho_gas = R_gas/R_air. */

@@ -77,6 +77,10 @@ enum bmc_dynamics {
 	BMC_DYN_QUASI_STEADY = 2
 };
 
+/* The setup of the mission's flights: nominal tolerance, the mission's [flight] dynamics, no cancel. */
+void bmc_flight_setup_init(struct bmc_flight_setup *s, const struct bmc_mission *m,
+			   const struct bmc_envelope *env, const bmc_weather *w);
+
 /* The member with the mission's own values. */
 void bmc_member_nominal(const struct bmc_mission *m, struct bmc_member *mem);
 

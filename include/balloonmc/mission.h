@@ -87,6 +87,7 @@ struct bmc_mission {
 		double rtol;         /* relative tolerance of the integrator */
 		double max_step_s;   /* largest integrator step */
 		double max_duration_s; /* a flight still aloft after this is a failure */
+		int dynamics;        /* enum bmc_dynamics of flight.h: adaptive, full, quasi-steady */
 	} flight;
 
 	struct {

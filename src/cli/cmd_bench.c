@@ -118,10 +118,12 @@ bmc_cmd_bench(int argc, char **argv)
 		goto done;
 	}
 	bmc_cause_free(&cause);
-	/* The same first members with the tolerance scaled down: the integrator's landing error. */
+	/* The same first members flown with the full eqs. (3)-(8) at a much tighter tolerance: the
+	 * landing error of the integrator and of the adaptive reduction together. */
 	ref = spec;
 	ref.members = nref;
 	ref.setup.rtol_scale = REF_RTOL_SCALE;
+	ref.setup.full_dynamics = BMC_DYN_FULL;
 	t0 = now_s();
 	rc = bmc_ensemble_run(&ref, rr, &rfailed, &cause);
 	rwall = now_s() - t0;
@@ -159,6 +161,7 @@ bmc_cmd_bench(int argc, char **argv)
 		bmc_json_int(&j, "peak_rss_kb", ru.ru_maxrss);
 		bmc_json_int(&j, "reference_members", nerr);
 		bmc_json_number(&j, "reference_rtol_scale", REF_RTOL_SCALE);
+		bmc_json_string(&j, "reference_dynamics", "full");
 		bmc_json_number(&j, "reference_wall_s", rwall);
 		bmc_json_number(&j, "landing_error_median_m", med);
 		bmc_json_number(&j, "landing_error_p95_m", p95);
@@ -174,7 +177,7 @@ bmc_cmd_bench(int argc, char **argv)
 		printf("  peak memory          %.1f MB (ru_maxrss)\n", ru.ru_maxrss / 1024.0);
 		printf("  failed members       %d\n", failed);
 		printf("  landing error        median %.1f m, 95th percentile %.1f m\n", med, p95);
-		printf("                       (%d members against rtol x %g, %.2f s)\n", nerr,
+		printf("                       (%d members against the full eqs. (3)-(8) at rtol x %g, %.2f s)\n", nerr,
 		       REF_RTOL_SCALE, rwall);
 	}
 done:

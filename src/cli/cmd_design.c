@@ -212,12 +212,7 @@ bmc_cmd_design(int argc, char **argv)
 	}
 	if ((rc = bmc_cli_load_mission(&c, &m)) != 0)
 		return rc;
-	spec.payload_mass_kg = m.balloon.payload_mass_kg;
-	spec.film_thickness_m = m.balloon.film_thickness_m;
-	spec.film_density_kgm3 = m.balloon.film_density_kgm3;
-	spec.target_altitude_m = m.balloon.target_altitude_m;
-	spec.free_lift = m.balloon.free_lift;
-	spec.gas_constant = m.balloon.gas == BMC_GAS_HYDROGEN ? BMC_R_HYDROGEN : BMC_R_HELIUM;
+	bmc_envelope_spec_from_mission(&m, &spec);
 	rc = bmc_envelope_design(&spec, &env, &cause);
 	if (rc != BMC_OK) {
 		bmc_cli_error("design", "%s", cause != NULL ? cause : "the design failed.");

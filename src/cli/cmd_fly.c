@@ -159,12 +159,7 @@ bmc_cmd_fly(int argc, char **argv)
 
 	memset(&env, 0, sizeof env);
 	if (m->balloon.model == BMC_MODEL_PHYSICAL) {
-		spec.payload_mass_kg = m->balloon.payload_mass_kg;
-		spec.film_thickness_m = m->balloon.film_thickness_m;
-		spec.film_density_kgm3 = m->balloon.film_density_kgm3;
-		spec.target_altitude_m = m->balloon.target_altitude_m;
-		spec.free_lift = m->balloon.free_lift;
-		spec.gas_constant = m->balloon.gas == BMC_GAS_HYDROGEN ? BMC_R_HYDROGEN : BMC_R_HELIUM;
+		bmc_envelope_spec_from_mission(m, &spec);
 		if ((rc = bmc_envelope_design(&spec, &env, &cause)) != BMC_OK) {
 			bmc_cli_error("fly", "%s", cause != NULL ? cause : "the envelope design failed.");
 			status = bmc_status_exit_code(rc);
@@ -189,11 +184,7 @@ bmc_cmd_fly(int argc, char **argv)
 		status = 1;
 		goto out;
 	}
-	memset(&setup, 0, sizeof setup);
-	setup.mission = m;
-	setup.envelope = &env;
-	setup.weather = w;
-	setup.rtol_scale = 1.0;
+	bmc_flight_setup_init(&setup, m, &env, w);
 	bmc_member_nominal(m, &mem);
 	rc = bmc_flight_run(&setup, &mem, NULL, ws, &res, tr, &cause);
 	if (rc != BMC_OK) {

@@ -81,8 +81,7 @@ bmc_ensemble_spec_from_mission(const struct bmc_mission *m, struct bmc_ensemble_
 	const double *b = m->uncertainty.wind_box;
 
 	memset(spec, 0, sizeof *spec);
-	spec->setup.mission = m;
-	spec->setup.rtol_scale = 1.0;
+	bmc_flight_setup_init(&spec->setup, m, NULL, NULL);
 	spec->members = m->uncertainty.members;
 	spec->seed = m->uncertainty.seed;
 	spec->sources = m->uncertainty.sources;
@@ -451,23 +450,13 @@ bmc_study_open(const struct bmc_mission *m, struct bmc_study *st, char **cause)
 	memset(st, 0, sizeof *st);
 	if ((rc = bmc_weather_from_mission(m, &st->weather, cause)) != BMC_OK)
 		return rc;
-	memset(&es, 0, sizeof es);
-	es.payload_mass_kg = m->balloon.payload_mass_kg;
-	es.film_thickness_m = m->balloon.film_thickness_m;
-	es.film_density_kgm3 = m->balloon.film_density_kgm3;
-	es.target_altitude_m = m->balloon.target_altitude_m;
-	es.free_lift = m->balloon.free_lift;
-	es.gas_constant = m->balloon.gas == BMC_GAS_HYDROGEN ? BMC_R_HYDROGEN : BMC_R_HELIUM;
+	bmc_envelope_spec_from_mission(m, &es);
 	if ((rc = bmc_envelope_design(&es, &st->envelope, cause)) != BMC_OK) {
 		bmc_weather_free(st->weather);
 		st->weather = NULL;
 		return rc;
 	}
-	st->setup.mission = m;
-	st->setup.envelope = &st->envelope;
-	st->setup.weather = st->weather;
-	st->setup.rtol_scale = 1.0;
-	st->setup.cancel = NULL;
+	bmc_flight_setup_init(&st->setup, m, &st->envelope, st->weather);
 	return BMC_OK;
 }
 

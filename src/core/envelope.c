@@ -12,6 +12,7 @@
 #include "balloonmc/cause.h"
 #include "balloonmc/constants.h"
 #include "balloonmc/envelope.h"
+#include "balloonmc/mission.h"
 
 /* State along the gore, all scaled by lambda: r, z, theta, tau = r T_theta / (b lambda^3), S, V. */
 enum { Y_R, Y_Z, Y_TH, Y_TAU, Y_S, Y_V, NY };
@@ -397,4 +398,16 @@ bmc_envelope_geometry(const struct bmc_envelope *env, double volume_factor, doub
 
 	bmc_envelope_bubble_init(env, volume_factor, &b);
 	bmc_envelope_bubble_geometry(&b, v_m3, g);
+}
+
+void
+bmc_envelope_spec_from_mission(const struct bmc_mission *m, struct bmc_envelope_spec *spec)
+{
+	memset(spec, 0, sizeof *spec);
+	spec->payload_mass_kg = m->balloon.payload_mass_kg;
+	spec->film_thickness_m = m->balloon.film_thickness_m;
+	spec->film_density_kgm3 = m->balloon.film_density_kgm3;
+	spec->target_altitude_m = m->balloon.target_altitude_m;
+	spec->free_lift = m->balloon.free_lift;
+	spec->gas_constant = m->balloon.gas == BMC_GAS_HYDROGEN ? BMC_R_HYDROGEN : BMC_R_HELIUM;
 }

@@ -511,6 +511,18 @@ dp_step(struct ctx *c, double t, double h, const double *y, const double *f0, do
 }
 
 void
+bmc_flight_setup_init(struct bmc_flight_setup *s, const struct bmc_mission *m,
+		      const struct bmc_envelope *env, const bmc_weather *w)
+{
+	memset(s, 0, sizeof *s);
+	s->mission = m;
+	s->envelope = env;
+	s->weather = w;
+	s->rtol_scale = 1.0;
+	s->full_dynamics = m->flight.dynamics;
+}
+
+void
 bmc_member_nominal(const struct bmc_mission *m, struct bmc_member *mem)
 {
 	mem->free_lift = m->balloon.free_lift;
@@ -810,7 +822,7 @@ bmc_flight_run(const struct bmc_flight_setup *s, const struct bmc_member *mem,
 		int ev_kind = 0, ev_idx = -1; /* 1 landing, 2 termination altitude, 3 control event, 4 kinematic */
 		double th_ev = 2.0, level;
 
-		if (s->cancel != NULL && *s->cancel) {
+		if (s->cancel != NULL && __atomic_load_n(s->cancel, __ATOMIC_RELAXED)) {
 			res->end = BMC_END_CANCELLED;
 			bmc_cause_set(cause, "the flight was cancelled.");
 			return BMC_ECANCEL;

@@ -42,6 +42,7 @@ static const char *const gases[] = { "helium", "hydrogen", NULL };
 static const char *const sources[] = { "standard", "uniform", "gfs", NULL };
 static const char *const wind_modes[] = { "paper", "correlated", "ensemble", NULL };
 static const char *const samplings[] = { "pseudo", "sobol", NULL };
+static const char *const dynamics[] = { "adaptive", "full", "quasi-steady", NULL };
 static const char *const kind_nl[] = { "no_landing", NULL };
 static const char *const kind_no[] = { "no_overflight", NULL };
 
@@ -82,6 +83,7 @@ static const struct key keys[] = {
 	{ "flight", "rtol", K_DOUBLE, OFF(flight.rtol), 1e-10, 0.1, 0, NULL, "integrator relative tolerance" },
 	{ "flight", "max_step_s", K_DOUBLE, OFF(flight.max_step_s), 0.01, 3600, 0, NULL, "largest step, s" },
 	{ "flight", "max_duration_s", K_DOUBLE, OFF(flight.max_duration_s), 60, 30 * 86400.0, 0, NULL, "longest flight, s" },
+	{ "flight", "dynamics", K_ENUM, OFF(flight.dynamics), 0, 0, 0, dynamics, "adaptive, full or quasi-steady" },
 
 	{ "descent", "parachute_drag_area_m2", K_DOUBLE, OFF(descent.parachute_drag_area_m2), 0.01, 10000, ZERO_OK, NULL, "Cd*A, m2 (0: use the rate)" },
 	{ "descent", "sea_level_descent_rate_ms", K_DOUBLE, OFF(descent.sea_level_descent_rate_ms), 0.1, 200, ZERO_OK, NULL, "m/s at sea level" },

@@ -62,12 +62,7 @@ design_envelope(const struct bmc_mission *m, struct bmc_envelope *env, char **ca
 {
 	struct bmc_envelope_spec es;
 
-	es.payload_mass_kg = m->balloon.payload_mass_kg;
-	es.film_thickness_m = m->balloon.film_thickness_m;
-	es.film_density_kgm3 = m->balloon.film_density_kgm3;
-	es.target_altitude_m = m->balloon.target_altitude_m;
-	es.free_lift = m->balloon.free_lift;
-	es.gas_constant = m->balloon.gas == BMC_GAS_HYDROGEN ? BMC_R_HYDROGEN : BMC_R_HELIUM;
+	bmc_envelope_spec_from_mission(m, &es);
 	return bmc_envelope_design(&es, env, cause);
 }
 
@@ -192,10 +187,7 @@ scan_row(const struct bmc_scan_spec *spec, struct bmc_mission *mm, const struct 
 		return BMC_OK;
 	}
 
-	setup.mission = mm;
-	setup.envelope = env;
-	setup.weather = spec->weather;
-	setup.rtol_scale = 1.0;
+	bmc_flight_setup_init(&setup, mm, env, spec->weather);
 	setup.cancel = spec->cancel;
 	bmc_member_nominal(mm, &mem);
 	bmc_track_clear(track);

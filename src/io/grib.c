@@ -13,6 +13,7 @@
 
 #include "balloonmc/atmosphere.h"
 #include "balloonmc/cause.h"
+#include "balloonmc/timeutil.h"
 #include "balloonmc/constants.h"
 #include "grib.h"
 
@@ -46,6 +47,8 @@ struct loader {
 	int sig_file;
 	double *buf;
 	size_t bufcap;
+	unsigned char *msg;   /* a padded copy of the message being decoded */
+	size_t msgcap;
 };
 
 static void
@@ -56,39 +59,18 @@ quiet_log(const codes_context *c, int level, const char *mesg)
 	(void)mesg;
 }
 
-/* Seconds since the epoch of a proleptic Gregorian UTC date (days from civil). */
+/* Seconds since the epoch of a GRIB date (YYYYMMDD) and time (HHMM), UTC. */
 static double
 civil_seconds(long ymd, long hhmm)
 {
-	long y = ymd / 10000, m = (ymd / 100) % 100, d = ymd % 100;
-	long era, yoe, doy, doe, days;
-
-	y -= m <= 2;
-	era = (y >= 0 ? y : y - 399) / 400;
-	yoe = y - era * 400;
-	doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-	doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-	days = era * 146097 + doe - 719468;
-	return (double)days * 86400.0 + (double)(hhmm / 100) * 3600.0 + (double)(hhmm % 100) * 60.0;
+	return bmc_time_from_utc((int)(ymd / 10000), (int)(ymd / 100 % 100), (int)(ymd % 100),
+				 (int)(hhmm / 100), (int)(hhmm % 100), 0.0);
 }
 
 void
 bmc_grib_time_text(double t, char *buf, size_t len)
 {
-	long days = (long)floor(t / 86400.0), z, era, doe, yoe, y, doy, mp, d, m;
-	long sod = (long)(t - (double)days * 86400.0);
-
-	z = days + 719468;
-	era = (z >= 0 ? z : z - 146096) / 146097;
-	doe = z - era * 146097;
-	yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-	y = yoe + era * 400;
-	doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-	mp = (5 * doy + 2) / 153;
-	d = doy - (153 * mp + 2) / 5 + 1;
-	m = mp + (mp < 10 ? 3 : -9);
-	y += m <= 2;
-	snprintf(buf, len, "%04ld-%02ld-%02ldT%02ld:%02ldZ", y, m, d, sod / 3600, (sod / 60) % 60);
+	bmc_time_format(t, 0, buf, len);
 }
 
 static void
@@ -194,20 +176,45 @@ on_codes_assertion(const char *message)
 	abort();
 }
 
+/* Bytes of zeros after the copy of a message: eccodes's decoders of some packings read past the
+ * end of a corrupt message before they notice. */
+#define MESSAGE_PAD 65536
+
+/* Decodes the values of h from a zero-padded copy of its message, with eccodes's assertions
+ * turned into an error. */
 static int
-guarded_get_values(codes_handle *h, double *buf, size_t *k)
+guarded_get_values(struct loader *L, codes_handle *h, double *buf, size_t *k)
 {
+	codes_handle *volatile copy = NULL;
+	const void *msg;
+	size_t len;
 	sigjmp_buf jb;
 	int rc;
 
 	assert_text[0] = '\0';
+	if (codes_get_message(h, &msg, &len) != 0)
+		return -1;
+	if (len + MESSAGE_PAD > L->msgcap) {
+		unsigned char *nb = realloc(L->msg, len + MESSAGE_PAD);
+
+		if (nb == NULL)
+			return -1;
+		L->msg = nb;
+		L->msgcap = len + MESSAGE_PAD;
+	}
+	memcpy(L->msg, msg, len);
+	memset(L->msg + len, 0, MESSAGE_PAD);
+	if ((copy = codes_handle_new_from_message(NULL, L->msg, len)) == NULL)
+		return -1;
 	if (sigsetjmp(jb, 0) != 0) {
 		assert_jump = NULL;
+		codes_handle_delete(copy);
 		return -1;
 	}
 	assert_jump = &jb;
-	rc = codes_get_double_array(h, "values", buf, k);
+	rc = codes_get_double_array(copy, "values", buf, k);
 	assert_jump = NULL;
+	codes_handle_delete(copy);
 	return rc;
 }
 
@@ -275,7 +282,7 @@ read_message(struct loader *L, codes_handle *h, int fi, int msgno, int field, do
 		L->bufcap = n;
 	}
 	k = n;
-	if (guarded_get_values(h, L->buf, &k) != 0 || k != n) {
+	if (guarded_get_values(L, h, L->buf, &k) != 0 || k != n) {
 		bmc_cause_set(cause, "%s: message %d (%s) could not be decoded%s%s; the file is corrupt.",
 			      file, msgno, field_names[field], assert_text[0] ? ": " : "", assert_text);
 		assert_text[0] = '\0';
@@ -682,5 +689,6 @@ bmc_grib_load(const char *const *files, int nfiles, struct bmc_grid **out, char 
 		free(L.recs[r].data);
 	free(L.recs);
 	free(L.buf);
+	free(L.msg);
 	return rc;
 }

@@ -134,13 +134,7 @@ bmc_tui_prepare(struct bmc_tui *t)
 	if (w != NULL)
 		t->wx_warning = strdup(w);
 
-	memset(&es, 0, sizeof es);
-	es.payload_mass_kg = t->mission.balloon.payload_mass_kg;
-	es.film_thickness_m = t->mission.balloon.film_thickness_m;
-	es.film_density_kgm3 = t->mission.balloon.film_density_kgm3;
-	es.target_altitude_m = t->mission.balloon.target_altitude_m;
-	es.free_lift = t->mission.balloon.free_lift;
-	es.gas_constant = t->mission.balloon.gas == BMC_GAS_HYDROGEN ? BMC_R_HYDROGEN : BMC_R_HELIUM;
+	bmc_envelope_spec_from_mission(&t->mission, &es);
 	t->env_ok = bmc_envelope_design(&es, &t->env, &cause) == BMC_OK;
 	t->env_cause[0] = '\0';
 	if (!t->env_ok) {
@@ -306,10 +300,7 @@ job_main(void *arg)
 		rc = BMC_ENOMEM;
 		goto out;
 	}
-	j->spec.setup.mission = &j->mission;
-	j->spec.setup.envelope = &j->env;
-	j->spec.setup.weather = j->wx;
-	j->spec.setup.rtol_scale = 1.0;
+	bmc_flight_setup_init(&j->spec.setup, &j->mission, &j->env, j->wx);
 	j->spec.setup.cancel = &j->cancel;
 	j->spec.progress = job_progress;
 	j->spec.progress_user = j;

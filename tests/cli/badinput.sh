@@ -288,14 +288,14 @@ expect_exit 1 "$B" scan -m "$M1" $GRID --set launch.latitude=35 --set launch.lon
 # 9. Times outside the data (2015-06-30 00..12 UTC).
 for t in 2015-06-29T21:00Z 2015-06-30T12:30Z 2016-01-01T00:00+09:00; do
 	expect_exit 2 "$B" fly -m "$M1" $GRID --set launch.time=$t --set launch.latitude=35 --set launch.longitude=125 &&
-		expect_err "the launch time .* is outside the weather data, .*valid times 2015-06-30T00:00Z to 2015-06-30T12:00Z; launch inside that range" &&
+		expect_err "the launch time .* is outside the weather data, .*valid times 2015-06-30T00:00:00Z to 2015-06-30T12:00:00Z; launch inside that range" &&
 		pass "launch time $t outside the data: exit 2"
 done
 expect_exit 1 "$B" fly -m "$M1" $GRID --set launch.time=2015-06-30T10:00Z --set launch.latitude=35 --set launch.longitude=125 &&
 	expect_err "the flight failed \(left the weather data\): .*the time 2015-06-30T12:0.* is outside the weather data" &&
 	pass "a flight that outlives the data: exit 1"
 expect_exit 2 "$B" wind -w "$D/tv-20150630t00.grib2" -w "$D/tv-20150630t12.grib2" --at 35,127,1000,2015-07-01T00:00Z &&
-	expect_err "2015-07-01T00:00Z.*outside" && pass "wind probe at a time outside the data: exit 2"
+	expect_err "2015-07-01T00:00:00Z.*outside" && pass "wind probe at a time outside the data: exit 2"
 
 # ---------------------------------------------------------------------------------------------
 # 10. Output paths that cannot be written: under a regular file (fails for root too), in a

@@ -73,6 +73,27 @@ if expect_exit 1 "$BMC_BIN" fly -m "$MISSIONS/table1.ini" --set balloon.payload_
 	expect_err "still aloft" && pass "a flight that does not come down exits 1"
 fi
 
+# flight.dynamics: the adaptive default lands within 100 m of eq. (8) in full on the real-data
+# default mission; the wind-following quasi-steady model is further off, as documented.
+if expect_exit 0 "$BMC_BIN" fly --json && cp "$T/out" "$T/adaptive.json" &&
+	expect_exit 0 "$BMC_BIN" fly --json --set flight.dynamics=full --set flight.rtol=1e-6 &&
+	cp "$T/out" "$T/full.json" &&
+	expect_exit 0 "$BMC_BIN" fly --json --set flight.dynamics=quasi-steady; then
+	"${PYTHON3:-python3}" - "$T/adaptive.json" "$T/full.json" "$T/out" <<'PYEOF' || fail "flight.dynamics distances"
+import json, math, sys
+a, f, q = (json.load(open(x))["landing"] for x in sys.argv[1:4])
+def d(p, r):
+    k = math.pi / 180
+    return 6371e3 * math.hypot((p["lat"] - r["lat"]) * k, (p["lon"] - r["lon"]) * k * math.cos(r["lat"] * k))
+print("adaptive vs full %.0f m, quasi-steady vs full %.0f m" % (d(a, f), d(q, f)))
+assert d(a, f) < 100, d(a, f)
+assert d(q, f) > d(a, f)
+PYEOF
+	pass "flight.dynamics adaptive within 100 m of full"
+fi
+expect_exit 2 "$BMC_BIN" fly --set flight.dynamics=exact && expect_err "adaptive, full, quasi-steady" &&
+	pass "flight.dynamics refuses an unknown value"
+
 # Bad usage exits 2.
 expect_exit 2 "$BMC_BIN" fly --bogus && expect_err "unknown option" && pass "unknown option"
 expect_exit 2 "$BMC_BIN" fly -m "$T/missing.ini" && pass "missing mission file"
