@@ -799,6 +799,7 @@ bmc_cmd_tui(int argc, char **argv)
 	t->scan_from = t->mission.launch.time;
 	t->scan_to = t->mission.launch.time + 24 * 3600.0;
 	t->scan_every_h = 3;
+	snprintf(t->report_prefix, sizeof t->report_prefix, "balloonmc");
 	t->scan_members = 0;
 	if (t->det_track == NULL || t->ext_track[BMC_TUI_EXTREMES - 1] == NULL) {
 		fprintf(stderr, "balloonmc: out of memory.\n");

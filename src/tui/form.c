@@ -124,6 +124,8 @@ commit_edit(struct bmc_tui *t)
 			v++;
 		if (strncmp(key, "scan.", 5) == 0)
 			bmc_tui_scan_set(t, key, v);
+		else if (strcmp(key, "report.prefix") == 0)
+			bmc_tui_report_prefix_set(t, v);
 		else
 			apply(t, key, v, 0);
 	}
@@ -319,4 +321,18 @@ int
 bmc_tui_scan_launch(struct bmc_tui *t, const char *iso)
 {
 	return apply(t, "launch.time", iso, 0);
+}
+
+/* report.prefix=PATH: where w writes its files (PATH-report.txt, PATH-members.csv, ...). */
+void
+bmc_tui_report_prefix_set(struct bmc_tui *t, const char *value)
+{
+	if (value[0] == '\0' || strlen(value) > 400 || value[strlen(value) - 1] == '/') {
+		bmc_tui_message(t, BMC_ROLE_ERROR, "report.prefix = '%s': give a file name prefix of "
+				"1 to 400 characters (a directory may lead it, e.g. /tmp/flight1).", value);
+		return;
+	}
+	snprintf(t->report_prefix, sizeof t->report_prefix, "%s", value);
+	bmc_tui_message(t, BMC_ROLE_OK, "w now writes %s-report.txt, -members.csv, -landings.kml, "
+			"-landings.geojson.", t->report_prefix);
 }

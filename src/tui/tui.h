@@ -159,6 +159,7 @@ struct bmc_tui {
 	unsigned scan_gen;
 	double scan_from, scan_to, scan_every_h;
 	int scan_members;
+	char report_prefix[512];      /* w writes PREFIX-report.txt, PREFIX-members.csv, ... */
 	/* What the shown results were computed from (for the report writers). */
 	struct bmc_mission run_mission, sens_mission;
 	struct bmc_envelope run_env, sens_env;
@@ -241,6 +242,8 @@ void bmc_tui_table_scan(struct bmc_tui *t, struct bmc_tui_rect r);
 /* form.c: the parameter panel. */
 void bmc_tui_form_draw(struct bmc_tui *t, struct bmc_tui_rect r);
 int bmc_tui_form_key(struct bmc_tui *t, int ch);
+/* report.prefix=PATH from the command line of the planner. */
+void bmc_tui_report_prefix_set(struct bmc_tui *t, const char *value);
 /* Sets a scan setting from "scan.from", "scan.to", "scan.every" or "scan.members"; -1 if not one. */
 int bmc_tui_scan_set(struct bmc_tui *t, const char *key, const char *value);
 int bmc_tui_scan_launch(struct bmc_tui *t, const char *iso);

@@ -453,8 +453,9 @@ write_one(struct bmc_tui *t, const char *path, run_writer fn, const struct bmc_r
 void
 bmc_tui_write_report(struct bmc_tui *t)
 {
-	static const char *const paths[4] = { "balloonmc-report.txt", "balloonmc-members.csv",
-					       "balloonmc-landings.kml", "balloonmc-landings.geojson" };
+	static const char *const suffix[4] = { "report.txt", "members.csv", "landings.kml",
+						"landings.geojson" };
+	char path[600];
 	const run_writer fns[4] = { bmc_report_run_text, csv_members, bmc_kml_write_run,
 				    bmc_geojson_write_run };
 	struct bmc_run_view v;
@@ -475,12 +476,15 @@ bmc_tui_write_report(struct bmc_tui *t)
 		v.elapsed_s = t->run_elapsed;
 		v.threads = t->run_spec.threads > 0 ? t->run_spec.threads
 						    : bmc_ensemble_default_threads();
-		for (i = 0; i < 4; i++)
-			if (write_one(t, paths[i], fns[i], &v) != 0)
+		for (i = 0; i < 4; i++) {
+			snprintf(path, sizeof path, "%s-%s", t->report_prefix, suffix[i]);
+			if (write_one(t, path, fns[i], &v) != 0)
 				return;
+		}
 		ok = 1;
 	}
-	if (t->have_sens && write_one(t, "balloonmc-sensitivity.txt", NULL, NULL) != 0)
+	snprintf(path, sizeof path, "%s-sensitivity.txt", t->report_prefix);
+	if (t->have_sens && write_one(t, path, NULL, NULL) != 0)
 		return;
 	if (!ok && !t->have_sens) {
 		bmc_tui_message(t, BMC_ROLE_ERROR, "%s", t->run_cancelled ?
@@ -488,8 +492,8 @@ bmc_tui_write_report(struct bmc_tui *t)
 				"Nothing to write yet: press r to run the ensemble.");
 		return;
 	}
-	bmc_tui_message(t, BMC_ROLE_OK, "Wrote %s%s in the current directory.",
-			ok ? "balloonmc-report.txt, -members.csv, -landings.kml, -landings.geojson" : "",
-			t->have_sens ? (ok ? " and balloonmc-sensitivity.txt" : "balloonmc-sensitivity.txt")
-				     : "");
+	bmc_tui_message(t, BMC_ROLE_OK, "Wrote %s%s%s%s.", ok ? t->report_prefix : "",
+			ok ? "-report.txt, -members.csv, -landings.kml, -landings.geojson" : "",
+			t->have_sens ? (ok ? " and " : "") : "",
+			t->have_sens ? path : "");
 }

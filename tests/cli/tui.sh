@@ -83,6 +83,13 @@ if wait_for 'Wrote balloonmc-report.txt' 10; then
 	done
 	[ "$(grep -c . "$T/balloonmc-members.csv")" -ge 300 ] || fail "the CSV has fewer than 300 rows"
 fi
+# Another prefix for the files, set from the ':' line.
+tm send-keys -t bmc : "report.prefix=$T/flight1" Enter
+if wait_for 'w now writes' 5; then
+	tm send-keys -t bmc w
+	wait_for 'Wrote .*flight1-report.txt' 10 &&
+		{ [ -s "$T/flight1-members.csv" ] || fail "w did not write flight1-members.csv"; }
+fi
 
 # Sensitivity from the TUI.
 tm send-keys -t bmc 2 S
