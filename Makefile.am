@@ -70,6 +70,7 @@ bin_PROGRAMS = balloonmc
 balloonmc_SOURCES = \
 	src/cli/main.c \
 	src/cli/cli_common.c \
+	src/cli/ensemble_opts.c \
 	src/cli/cmd_design.c \
 	src/cli/cmd_fly.c \
 	src/cli/cmd_run.c \
@@ -128,6 +129,7 @@ SHELL_TESTS = \
 	tests/cli/wind.sh \
 	tests/cli/run.sh \
 	tests/cli/sensitivity.sh \
+	tests/cli/bench.sh \
 	tests/cli/scan.sh \
 	tests/cli/fetch.sh \
 	tests/cli/outputs.sh \

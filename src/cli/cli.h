@@ -2,6 +2,9 @@
 #ifndef BMC_CLI_H
 #define BMC_CLI_H
 
+#include <stdatomic.h>
+#include <stdint.h>
+
 #include "balloonmc/mission.h"
 
 #define BMC_CLI_MAX_SET 128
@@ -31,6 +34,30 @@ int bmc_cli_stderr_is_tty(void);
 /* Installs SIGINT/SIGTERM handlers that set bmc_cli_interrupted. */
 void bmc_cli_catch_signals(void);
 extern volatile int bmc_cli_interrupted;
+
+/* Options of the ensemble commands: run takes all of them, sensitivity -n and --report, bench -n
+ * and --threads (with the common ones). 0 means "the mission's". */
+struct bmc_cli_ens_opts {
+	struct bmc_cli_common common;
+	long members;
+	int have_seed;
+	uint64_t seed;
+	long threads;
+	const char *only;
+	const char *report, *csv, *kml, *geojson;
+};
+/* Parses argv for cmd ("run", "sensitivity" or "bench"): 0, 1 after printing the usage for -h,
+ * or -1 after printing the error. */
+int bmc_cli_ens_parse(const char *cmd, int argc, char **argv, struct bmc_cli_ens_opts *o);
+
+/* A "WHAT: NN% (done of total UNIT)" line on stderr, redrawn when the percentage grows; its
+ * function is an ensemble progress callback (called from the workers). */
+struct bmc_cli_progress {
+	atomic_int last;
+	const char *what, *unit;
+};
+void bmc_cli_progress_init(struct bmc_cli_progress *p, const char *what, const char *unit);
+void bmc_cli_progress_fn(void *user, int done, int total);
 
 int bmc_cmd_design(int argc, char **argv);
 int bmc_cmd_fly(int argc, char **argv);

@@ -43,47 +43,23 @@ cpu_s(void)
 int
 bmc_cmd_bench(int argc, char **argv)
 {
-	struct bmc_cli_common c;
+	struct bmc_cli_ens_opts o;
 	struct bmc_mission m;
 	struct bmc_study study;
 	struct bmc_ensemble_spec spec, ref;
 	struct bmc_member_result *res = NULL, *rr = NULL;
 	struct rusage ru;
 	double t0, c0, wall, cpu, err[REF_MEMBERS], med = NAN, p95 = NAN, d, az, rwall = 0.0;
-	const char *v;
 	char *cause = NULL;
 	long n = 10000, threads = 0;
-	int i, r, rc, ex = 0, failed = 0, rfailed = 0, nref, nerr = 0;
+	int i, rc, ex = 0, failed = 0, rfailed = 0, nref, nerr = 0;
 
-	memset(&c, 0, sizeof c);
-	for (i = 1; i < argc; i++) {
-		if ((r = bmc_cli_common_option(&c, argc, argv, &i)) < 0)
-			return 2;
-		if (r == 1)
-			continue;
-		if (strcmp(argv[i], "-n") == 0 || strcmp(argv[i], "--members") == 0) {
-			if ((v = bmc_cli_value("bench", argc, argv, &i)) == NULL)
-				return 2;
-			if (bmc_cli_parse_int(v, &n) != 0 || n < 1 || n > 10000000) {
-				bmc_cli_error("bench", "-n %s: the number of members must be a whole "
-					      "number from 1 to 10000000.", v);
-				return 2;
-			}
-		} else if (strcmp(argv[i], "--threads") == 0) {
-			if ((v = bmc_cli_value("bench", argc, argv, &i)) == NULL)
-				return 2;
-			if (bmc_cli_parse_int(v, &threads) != 0 || threads < 1 || threads > 1024) {
-				bmc_cli_error("bench", "--threads %s: the thread count must be a whole "
-					      "number from 1 to 1024.", v);
-				return 2;
-			}
-		} else {
-			bmc_cli_error("bench", "unknown option '%s'; usage: balloonmc bench [-m MISSION] "
-				      "[-n N] [--threads T] [--json].", argv[i]);
-			return 2;
-		}
-	}
-	if ((ex = bmc_cli_load_mission(&c, &m)) != 0)
+	if ((rc = bmc_cli_ens_parse("bench", argc, argv, &o)) != 0)
+		return rc < 0 ? 2 : 0;
+	if (o.members > 0)
+		n = o.members;
+	threads = o.threads;
+	if ((ex = bmc_cli_load_mission(&o.common, &m)) != 0)
 		return ex;
 	bmc_cli_catch_signals();
 	if ((rc = bmc_study_open(&m, &study, &cause)) != BMC_OK) {
@@ -145,7 +121,7 @@ bmc_cmd_bench(int argc, char **argv)
 		p95 = gsl_stats_quantile_from_sorted_data(err, 1, (size_t)nerr, 0.95);
 	}
 	getrusage(RUSAGE_SELF, &ru);
-	if (c.json) {
+	if (o.common.json) {
 		struct bmc_json j;
 
 		bmc_json_init(&j, stdout, 1);

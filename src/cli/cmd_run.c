@@ -2,7 +2,6 @@
 #include "config.h"
 
 #include <errno.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,121 +15,6 @@
 #include "balloonmc/writers.h"
 #include "balloonmc/zones.h"
 #include "cli.h"
-
-/* Options of run, shared with sensitivity and bench through this small parser. */
-struct run_opts {
-	struct bmc_cli_common common;
-	long members;            /* 0: the mission's */
-	int have_seed;
-	uint64_t seed;
-	long threads;            /* 0: the mission's */
-	const char *only;
-	const char *report, *csv, *kml, *geojson;
-};
-
-static void
-usage(void)
-{
-	fprintf(stderr, "usage: balloonmc run -m MISSION [-n N] [--seed S] [--threads T] "
-		"[--only SRC[,SRC]] [--json] [--report FILE] [--csv FILE] [--kml FILE] "
-		"[--geojson FILE] [--set section.key=value]...\n");
-}
-
-static int
-parse_u64(const char *s, uint64_t *v)
-{
-	char *end;
-
-	errno = 0;
-	if (*s == '-' || *s == '\0')
-		return -1;
-	*v = strtoull(s, &end, 10);
-	return *end != '\0' || errno != 0 ? -1 : 0;
-}
-
-static int
-parse(const char *cmd, int argc, char **argv, struct run_opts *o)
-{
-	const char *v;
-	int i, r;
-
-	memset(o, 0, sizeof *o);
-	for (i = 1; i < argc; i++) {
-		const char *a = argv[i];
-
-		if ((r = bmc_cli_common_option(&o->common, argc, argv, &i)) < 0)
-			return -1;
-		if (r == 1)
-			continue;
-		if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
-			usage();
-			return -1;
-		}
-		if (strcmp(a, "-n") == 0 || strcmp(a, "--members") == 0) {
-			if ((v = bmc_cli_value(cmd, argc, argv, &i)) == NULL)
-				return -1;
-			if (bmc_cli_parse_int(v, &o->members) != 0 || o->members < 1 ||
-			    o->members > 10000000) {
-				bmc_cli_error(cmd, "-n %s: the number of members must be a whole number "
-					      "from 1 to 10000000.", v);
-				return -1;
-			}
-		} else if (strcmp(a, "--seed") == 0) {
-			if ((v = bmc_cli_value(cmd, argc, argv, &i)) == NULL)
-				return -1;
-			if (parse_u64(v, &o->seed) != 0) {
-				bmc_cli_error(cmd, "--seed %s: the seed must be a whole number from 0 "
-					      "to 18446744073709551615.", v);
-				return -1;
-			}
-			o->have_seed = 1;
-		} else if (strcmp(a, "--threads") == 0) {
-			if ((v = bmc_cli_value(cmd, argc, argv, &i)) == NULL)
-				return -1;
-			if (bmc_cli_parse_int(v, &o->threads) != 0 || o->threads < 1 ||
-			    o->threads > 1024) {
-				bmc_cli_error(cmd, "--threads %s: the thread count must be a whole "
-					      "number from 1 to 1024.", v);
-				return -1;
-			}
-		} else if (strcmp(cmd, "run") == 0 && strcmp(a, "--only") == 0) {
-			if ((o->only = bmc_cli_value(cmd, argc, argv, &i)) == NULL)
-				return -1;
-		} else if (strcmp(cmd, "bench") != 0 && strcmp(a, "--report") == 0) {
-			if ((o->report = bmc_cli_value(cmd, argc, argv, &i)) == NULL)
-				return -1;
-		} else if (strcmp(cmd, "run") == 0 && strcmp(a, "--csv") == 0) {
-			if ((o->csv = bmc_cli_value(cmd, argc, argv, &i)) == NULL)
-				return -1;
-		} else if (strcmp(cmd, "run") == 0 && strcmp(a, "--kml") == 0) {
-			if ((o->kml = bmc_cli_value(cmd, argc, argv, &i)) == NULL)
-				return -1;
-		} else if (strcmp(cmd, "run") == 0 && strcmp(a, "--geojson") == 0) {
-			if ((o->geojson = bmc_cli_value(cmd, argc, argv, &i)) == NULL)
-				return -1;
-		} else {
-			bmc_cli_error(cmd, "unknown option '%s'; see balloonmc(1).", a);
-			return -1;
-		}
-	}
-	return 0;
-}
-
-struct progress {
-	atomic_int last;
-	const char *what;
-};
-
-static void
-progress_fn(void *user, int done, int total)
-{
-	struct progress *p = user;
-	int pct = total > 0 ? (int)(100.0 * done / total) : 100;
-	int last = atomic_load(&p->last);
-
-	if (pct > last && atomic_compare_exchange_strong(&p->last, &last, pct))
-		fprintf(stderr, "\r%s: %3d%% (%d of %d members)", p->what, pct, done, total);
-}
 
 static double
 now_s(void)
@@ -188,7 +72,7 @@ write_files(const char *const *paths, const writer_fn *fns, int n, const struct 
 int
 bmc_cmd_run(int argc, char **argv)
 {
-	struct run_opts o;
+	struct bmc_cli_ens_opts o;
 	struct bmc_mission m;
 	struct bmc_study study;
 	struct bmc_ensemble_spec spec;
@@ -196,7 +80,7 @@ bmc_cmd_run(int argc, char **argv)
 	struct bmc_member_result *res = NULL;
 	struct bmc_stats st;
 	struct bmc_run_view view;
-	struct progress prog;
+	struct bmc_cli_progress prog;
 	bmc_track *track = NULL;
 	bmc_zones *zones = NULL;
 	struct bmc_zone_risk *zone_risk = NULL;
@@ -204,8 +88,8 @@ bmc_cmd_run(int argc, char **argv)
 	int rc, failed = 0, ex = 0, tty;
 	double t0;
 
-	if (parse("run", argc, argv, &o) != 0)
-		return 2;
+	if ((rc = bmc_cli_ens_parse("run", argc, argv, &o)) != 0)
+		return rc < 0 ? 2 : 0;
 	if ((ex = bmc_cli_load_mission(&o.common, &m)) != 0)
 		return ex;
 	bmc_ensemble_spec_from_mission(&m, &spec);
@@ -252,9 +136,8 @@ bmc_cmd_run(int argc, char **argv)
 	spec.det_lon = det.landing_lon;
 	tty = bmc_cli_stderr_is_tty() && !bmc_cli_interrupted;
 	if (tty) {
-		atomic_init(&prog.last, -1);
-		prog.what = "run";
-		spec.progress = progress_fn;
+		bmc_cli_progress_init(&prog, "run", "members");
+		spec.progress = bmc_cli_progress_fn;
 		spec.progress_user = &prog;
 	}
 	rc = bmc_ensemble_run(&spec, res, &failed, &cause);

@@ -1,7 +1,6 @@
 /* balloonmc sensitivity: one-at-a-time rows, Sobol indices and the tolerance solve. */
 #include "config.h"
 
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,57 +13,26 @@
 #include "balloonmc/writers.h"
 #include "cli.h"
 
-static atomic_int last_pct;
-
-static void
-progress_fn(void *user, int done, int total)
-{
-	int pct = total > 0 ? (int)(100.0 * done / total) : 100;
-	int last = atomic_load(&last_pct);
-
-	(void)user;
-	if (pct > last && atomic_compare_exchange_strong(&last_pct, &last, pct))
-		fprintf(stderr, "\rsensitivity: %3d%% (%d of %d flights)", pct, done, total);
-}
-
 int
 bmc_cmd_sensitivity(int argc, char **argv)
 {
-	struct bmc_cli_common c;
+	struct bmc_cli_ens_opts o;
+	struct bmc_cli_progress prog;
 	struct bmc_mission m;
 	struct bmc_study study;
 	struct bmc_ensemble_spec spec;
 	struct bmc_flight_result det;
 	struct bmc_sensitivity *s = NULL;
-	const char *report = NULL, *v;
+	const char *report = NULL;
 	char *cause = NULL;
 	long n = 0;
-	int i, r, rc, ex = 0, tty;
+	int i, rc, ex = 0, tty;
 
-	memset(&c, 0, sizeof c);
-	for (i = 1; i < argc; i++) {
-		if ((r = bmc_cli_common_option(&c, argc, argv, &i)) < 0)
-			return 2;
-		if (r == 1)
-			continue;
-		if (strcmp(argv[i], "-n") == 0 || strcmp(argv[i], "--members") == 0) {
-			if ((v = bmc_cli_value("sensitivity", argc, argv, &i)) == NULL)
-				return 2;
-			if (bmc_cli_parse_int(v, &n) != 0 || n < 2 || n > 1000000) {
-				bmc_cli_error("sensitivity", "-n %s: the members per run must be a whole "
-					      "number from 2 to 1000000.", v);
-				return 2;
-			}
-		} else if (strcmp(argv[i], "--report") == 0) {
-			if ((report = bmc_cli_value("sensitivity", argc, argv, &i)) == NULL)
-				return 2;
-		} else {
-			bmc_cli_error("sensitivity", "unknown option '%s'; usage: balloonmc sensitivity "
-				      "-m MISSION [-n N] [--json] [--report FILE].", argv[i]);
-			return 2;
-		}
-	}
-	if ((ex = bmc_cli_load_mission(&c, &m)) != 0)
+	if ((rc = bmc_cli_ens_parse("sensitivity", argc, argv, &o)) != 0)
+		return rc < 0 ? 2 : 0;
+	report = o.report;
+	n = o.members;
+	if ((ex = bmc_cli_load_mission(&o.common, &m)) != 0)
 		return ex;
 	bmc_ensemble_spec_from_mission(&m, &spec);
 	if (n > 0)
@@ -97,8 +65,9 @@ bmc_cmd_sensitivity(int argc, char **argv)
 	}
 	tty = bmc_cli_stderr_is_tty();
 	if (tty) {
-		atomic_init(&last_pct, -1);
-		spec.progress = progress_fn;
+		bmc_cli_progress_init(&prog, "sensitivity", "flights");
+		spec.progress = bmc_cli_progress_fn;
+		spec.progress_user = &prog;
 	}
 	rc = bmc_sensitivity_run(&spec, det.landing_lat, det.landing_lon, s, &cause);
 	if (tty)
@@ -137,7 +106,7 @@ bmc_cmd_sensitivity(int argc, char **argv)
 			goto done;
 		}
 	}
-	if (c.json) {
+	if (o.common.json) {
 		struct bmc_json j;
 
 		bmc_json_init(&j, stdout, 1);

@@ -1,0 +1,26 @@
+#!/bin/sh
+# balloonmc bench: members per second, and the landing error of the default dynamics and
+# tolerance against the full eqs. (3)-(8) at a 1000 times tighter tolerance, within the
+# performance targets (median < 100 m, 95th percentile < 300 m).
+. "$BMC_SRCDIR/tests/cli/lib.sh"
+
+if expect_exit 0 "$BMC_BIN" bench -n 300 --threads 2 --json; then
+	if json_get 'all(k in j for k in ("members_per_s", "wall_s", "cpu_s", "peak_rss_kb",
+		"landing_error_median_m", "landing_error_p95_m"))' | grep -q True; then
+		pass "bench --json has its keys"
+	else
+		fail "bench --json lacks keys: $(cat "$T/out")"
+	fi
+	[ "$(json_get 'j["reference_dynamics"]')" = full ] || fail "the reference is not the full model"
+	[ "$(json_get 'j["failed"] == 0 and j["members"] == 300 and j["members_per_s"] > 0')" = True ] ||
+		fail "bench: $(cat "$T/out")"
+	[ "$(json_get 'j["landing_error_median_m"] < 100 and j["landing_error_p95_m"] < 300')" = True ] &&
+		pass "landing error median $(json_get 'round(j["landing_error_median_m"], 1)') m, 95th $(json_get 'round(j["landing_error_p95_m"], 1)') m" ||
+		fail "landing error above the targets: $(cat "$T/out")"
+fi
+expect_exit 0 "$BMC_BIN" bench -n 50 && grep -q "members per second" "$T/out" &&
+	grep -q "landing error" "$T/out" && pass "bench prints its report"
+expect_exit 2 "$BMC_BIN" bench -n 0 && expect_err "the number of members must be a whole number" &&
+	pass "bench -n 0"
+expect_exit 2 "$BMC_BIN" bench --seed 3 && expect_err "unknown option '--seed'" && pass "bench --seed"
+finish
