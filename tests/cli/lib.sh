@@ -7,8 +7,8 @@ trap 'rm -rf "$T"' EXIT INT TERM
 MISSIONS="$BMC_SRCDIR/share/balloonmc/missions"
 # With BMC_VALGRIND=1 every command runs under valgrind's memcheck; an error exits 99.
 if [ "${BMC_VALGRIND:-0}" = 1 ] && command -v valgrind >/dev/null 2>&1; then
-	printf '#!/bin/sh\nexec valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite "%s" "$@"\n' \
-		"$BMC_BIN" >"$T/balloonmc-vg"
+	printf '#!/bin/sh\nexec valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite --suppressions="%s" "%s" "$@"\n' \
+		"$BMC_SRCDIR/tests/valgrind.supp" "$BMC_BIN" >"$T/balloonmc-vg"
 	chmod +x "$T/balloonmc-vg"
 	BMC_BIN="$T/balloonmc-vg"
 fi
