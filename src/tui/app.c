@@ -246,8 +246,10 @@ run_batches(struct bmc_tui *t, char **cause)
 		batch = 256;
 	for (lo = 0; lo < n && rc == BMC_OK; lo = hi) {
 		char *c = NULL;
+		/* A small first batch puts the first landings on the map at once. */
+		int size = lo == 0 && batch > 64 ? 64 : batch;
 
-		hi = lo + batch < n ? lo + batch : n;
+		hi = lo + size < n ? lo + size : n;
 		b = j->spec;
 		b.members = hi - lo;
 		b.draws = draws + lo;
