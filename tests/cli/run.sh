@@ -32,10 +32,10 @@ if expect_exit 0 "$BMC_BIN" run -n 50 --only lift --json; then
 	[ "$ok" = True ] || fail "--only lift: $(head -c 300 "$T/out")"
 fi
 
-# A large run of the default mission completes and reports members per second
-# (10,000 members with BMC_FULL_CHECK=1; 1,000 otherwise to keep make check quick).
-N=1000
-[ "${BMC_FULL_CHECK:-0}" = 1 ] && N=10000
+# A 10,000-member run of the default mission completes and reports members per second
+# (BMC_QUICK_CHECK=1 flies 1,000, for slow sanitizer builds).
+N=10000
+[ "${BMC_QUICK_CHECK:-0}" = 1 ] && N=1000
 if expect_exit 0 "$BMC_BIN" run -n "$N" --json; then
 	ok=$(json_get "j['members'] == $N and j['members_per_s'] > 0 and j['failed'] < $N / 100")
 	[ "$ok" = True ] || fail "the $N-member run: $(head -c 300 "$T/out")"
