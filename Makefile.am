@@ -148,7 +148,8 @@ AM_TESTS_ENVIRONMENT = \
 	BMC_BUILDDIR='$(abs_top_builddir)'; export BMC_BUILDDIR; \
 	PYTHON3='$(PYTHON3)'; export PYTHON3; \
 	TMUX_BIN='$(TMUX)'; export TMUX_BIN; \
-	CK_FORK=yes; export CK_FORK;
+	CK_FORK=yes; export CK_FORK; \
+	LSAN_OPTIONS="suppressions=$(abs_top_srcdir)/tests/lsan.supp:$${LSAN_OPTIONS:-}"; export LSAN_OPTIONS;
 
 tests_test_atmosphere_SOURCES = tests/test_atmosphere.c
 tests_test_atmosphere_CFLAGS = $(TEST_CFLAGS)
@@ -199,7 +200,7 @@ tests_test_scan_SOURCES = tests/test_scan.c
 tests_test_scan_CFLAGS = $(TEST_CFLAGS)
 tests_test_scan_LDADD = $(TEST_LIBS)
 
-EXTRA_DIST = $(SHELL_TESTS) tests/cli/lib.sh tests/valgrind.supp tests/data tests/fuzz .ci/run README.md
+EXTRA_DIST = $(SHELL_TESTS) tests/cli/lib.sh tests/valgrind.supp tests/lsan.supp tests/data tests/fuzz .ci/run README.md
 
 # The benchmark: members per second of the default mission at full physics.
 bench: balloonmc
