@@ -149,7 +149,8 @@ AM_TESTS_ENVIRONMENT = \
 	PYTHON3='$(PYTHON3)'; export PYTHON3; \
 	TMUX_BIN='$(TMUX)'; export TMUX_BIN; \
 	CK_FORK=yes; export CK_FORK; \
-	LSAN_OPTIONS="suppressions=$(abs_top_srcdir)/tests/lsan.supp:$${LSAN_OPTIONS:-}"; export LSAN_OPTIONS;
+	LSAN_OPTIONS="suppressions=$(abs_top_srcdir)/tests/lsan.supp:$${LSAN_OPTIONS:-}"; export LSAN_OPTIONS; \
+	ASAN_OPTIONS="allocator_may_return_null=1:$${ASAN_OPTIONS:-}"; export ASAN_OPTIONS;
 
 tests_test_atmosphere_SOURCES = tests/test_atmosphere.c
 tests_test_atmosphere_CFLAGS = $(TEST_CFLAGS)

@@ -13,7 +13,10 @@ make -j2 libballoonmc.a >build.log 2>&1 || { tail -20 build.log; exit 1; }
 libs="$(pkg-config --libs gsl eccodes libcurl inih json-c) -lm -pthread"
 # eccodes's own leaks on truncated and corrupt messages (see tests/lsan.supp) are not ours.
 LSAN_OPTIONS="suppressions=$top/tests/lsan.supp"
-export LSAN_OPTIONS
+# A corrupt length makes eccodes ask for a huge block: malloc returns NULL and eccodes reports it,
+# as without the sanitizer.
+ASAN_OPTIONS="allocator_may_return_null=1"
+export LSAN_OPTIONS ASAN_OPTIONS
 status=0
 for t in mission grib zones; do
 	clang -g -O1 -fsanitize=fuzzer $san -I. -I"$top/include" "$top/tests/fuzz/fuzz_$t.c" \
