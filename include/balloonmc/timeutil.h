@@ -17,4 +17,7 @@ double bmc_time_from_utc(int year, int month, int day, int hour, int minute, dou
 void bmc_time_to_utc(double unix_s, int *year, int *month, int *day, int *hour, int *minute,
 		     double *second, int *doy);
 
+/* Seconds on the monotonic clock (for elapsed times and rates). */
+double bmc_time_monotonic(void);
+
 #endif

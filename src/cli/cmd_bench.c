@@ -7,12 +7,12 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
 
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
 
 #include "balloonmc/cause.h"
+#include "balloonmc/timeutil.h"
 #include "balloonmc/ensemble.h"
 #include "balloonmc/geo.h"
 #include "balloonmc/json_writer.h"
@@ -20,15 +20,6 @@
 
 #define REF_MEMBERS 200
 #define REF_RTOL_SCALE 1e-3
-
-static double
-now_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 static double
 cpu_s(void)
@@ -82,10 +73,10 @@ bmc_cmd_bench(int argc, char **argv)
 		ex = 1;
 		goto done;
 	}
-	t0 = now_s();
+	t0 = bmc_time_monotonic();
 	c0 = cpu_s();
 	rc = bmc_ensemble_run(&spec, res, &failed, &cause);
-	wall = now_s() - t0;
+	wall = bmc_time_monotonic() - t0;
 	cpu = cpu_s() - c0;
 	if (rc != BMC_OK) {
 		ex = rc == BMC_ECANCEL ? 130 : 1;
@@ -100,9 +91,9 @@ bmc_cmd_bench(int argc, char **argv)
 	ref.members = nref;
 	ref.setup.rtol_scale = REF_RTOL_SCALE;
 	ref.setup.full_dynamics = BMC_DYN_FULL;
-	t0 = now_s();
+	t0 = bmc_time_monotonic();
 	rc = bmc_ensemble_run(&ref, rr, &rfailed, &cause);
-	rwall = now_s() - t0;
+	rwall = bmc_time_monotonic() - t0;
 	if (rc == BMC_ECANCEL) {
 		ex = 130;
 		goto done;

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "balloonmc/cause.h"
+#include "balloonmc/timeutil.h"
 #include "balloonmc/fetch.h"
 #include "balloonmc/json_writer.h"
 #include "cli.h"
@@ -25,15 +26,6 @@ struct meter {
 	double last;             /* time of the last redraw */
 	int drawn;
 };
-
-static double
-now_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static void
 human(double b, char *buf, size_t n)
@@ -65,7 +57,7 @@ on_progress(void *arg, const struct bmc_fetch_progress *p)
 	case BMC_FETCH_EV_BYTES:
 		if (!m->tty)
 			return;
-		t = now_s();
+		t = bmc_time_monotonic();
 		if (t - m->last < 0.2)
 			return;
 		m->last = t;

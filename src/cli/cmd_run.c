@@ -5,25 +5,16 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "balloonmc/atomic_file.h"
 #include "balloonmc/cause.h"
+#include "balloonmc/timeutil.h"
 #include "balloonmc/ensemble.h"
 #include "balloonmc/json_writer.h"
 #include "balloonmc/stats.h"
 #include "balloonmc/writers.h"
 #include "balloonmc/zones.h"
 #include "cli.h"
-
-static double
-now_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 typedef int (*writer_fn)(FILE *f, const struct bmc_run_view *v);
 
@@ -112,7 +103,7 @@ bmc_cmd_run(int argc, char **argv)
 	}
 	spec.setup = study.setup;
 	spec.setup.cancel = &bmc_cli_interrupted;
-	t0 = now_s();
+	t0 = bmc_time_monotonic();
 	track = bmc_track_alloc();
 	res = calloc((size_t)spec.members, sizeof *res);
 	if (track == NULL || res == NULL) {
@@ -192,7 +183,7 @@ bmc_cmd_run(int argc, char **argv)
 	view.n = spec.members;
 	view.stats = &st;
 	view.track = track;
-	view.elapsed_s = now_s() - t0;
+	view.elapsed_s = bmc_time_monotonic() - t0;
 	view.threads = spec.threads > 0 ? spec.threads : bmc_ensemble_default_threads();
 	{
 		const char *paths[4] = { o.csv, o.kml, o.geojson, o.report };

@@ -6,7 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "balloonmc/cause.h"
 #include "balloonmc/constants.h"
@@ -265,12 +264,12 @@ bmc_scan_run(const struct bmc_scan_spec *spec, struct bmc_scan *out, char **caus
 	struct bmc_member_result *mres = NULL;
 	bmc_flight_ws *ws = NULL;
 	bmc_track *track = NULL;
-	struct timespec t0, t1;
+	double t0;
 	const char *warn;
 	int n, nz, i, rc;
 
 	memset(out, 0, sizeof(*out));
-	clock_gettime(CLOCK_MONOTONIC, &t0);
+	t0 = bmc_time_monotonic();
 	n = bmc_scan_count(spec->t_from, spec->t_to, spec->step_s);
 	if (n < 0) {
 		if (!(spec->step_s > 0))
@@ -334,8 +333,7 @@ bmc_scan_run(const struct bmc_scan_spec *spec, struct bmc_scan *out, char **caus
 	}
 	rc = BMC_OK;
 out:
-	clock_gettime(CLOCK_MONOTONIC, &t1);
-	out->elapsed_s = (t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
+	out->elapsed_s = bmc_time_monotonic() - t0;
 	if (rc != BMC_OK && rc != BMC_ECANCEL)
 		bmc_scan_clear(out);
 	bmc_track_free(track);

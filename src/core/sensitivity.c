@@ -4,11 +4,11 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include <gsl/gsl_rng.h>
 
 #include "balloonmc/cause.h"
+#include "balloonmc/timeutil.h"
 #include "balloonmc/constants.h"
 #include "balloonmc/sampling.h"
 #include "balloonmc/sensitivity.h"
@@ -144,15 +144,6 @@ along(const struct bmc_member_result *r, double az)
 	return r->east_km * sin(a) + r->north_km * cos(a);
 }
 
-static double
-now_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 /* Copies column group g (lift with ballast/valve, drag, wind: none, volume) of b into a. */
 static void
 take_group(struct bmc_member *a, const struct bmc_member *b, unsigned g)
@@ -217,7 +208,7 @@ bmc_sensitivity_run(const struct bmc_ensemble_spec *spec, double det_lat, double
 	int wind_row = -1, lift_row = -1, drag_row = -1;
 	uint64_t seed_b = bmc_sampling_hash(spec->seed, 0x42ULL /* "B" */, 1);
 	struct prog p;
-	double t0 = now_s(), az;
+	double t0 = bmc_time_monotonic(), az;
 
 	memset(out, 0, sizeof *out);
 	out->tol_lift_sd = out->tol_drag_sd = NAN;
@@ -421,7 +412,7 @@ bmc_sensitivity_run(const struct bmc_ensemble_spec *spec, double det_lat, double
 				out->tol_drag_sd_major = spec->drag_sd * wmaj / ds->sd_major_km;
 		}
 	}
-	out->elapsed_s = now_s() - t0;
+	out->elapsed_s = bmc_time_monotonic() - t0;
 done:
 	free(ra);
 	free(rb);

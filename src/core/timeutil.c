@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "balloonmc/cause.h"
 #include "balloonmc/timeutil.h"
@@ -207,4 +208,13 @@ bad:
 	bmc_cause_set(cause, "'%s' is not a duration; write a number with s, min, h or d, e.g. 5h "
 			     "or 18000s.", s);
 	return BMC_EINPUT;
+}
+
+double
+bmc_time_monotonic(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }

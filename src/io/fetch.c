@@ -18,6 +18,7 @@
 #include <eccodes.h>
 
 #include "balloonmc/cause.h"
+#include "balloonmc/timeutil.h"
 #include "balloonmc/fetch.h"
 
 #define CYCLE_S 21600
@@ -787,15 +788,6 @@ struct xfer {
 	int stalled;
 };
 
-static double
-mono_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static size_t
 on_data(char *data, size_t size, size_t nmemb, void *arg)
 {
@@ -834,7 +826,7 @@ on_progress(void *arg, curl_off_t dltotal, curl_off_t dlnow, curl_off_t ultotal,
 
 	(void)ultotal;
 	(void)ulnow;
-	double t = mono_s();
+	double t = bmc_time_monotonic();
 
 	if (x->r->cancel != NULL && *x->r->cancel)
 		return 1;
@@ -933,7 +925,7 @@ http_get(struct xfer *x, const char *url, const char *range, int nobody, struct 
 		if (nobody)
 			curl_easy_setopt(h, CURLOPT_NOBODY, 1L);
 		x->last_bytes = 0;
-		x->last_change = mono_s();
+		x->last_change = bmc_time_monotonic();
 		x->stalled = 0;
 		cc = curl_easy_perform(h);
 		if (cc == CURLE_ABORTED_BY_CALLBACK && x->stalled)

@@ -11,13 +11,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "balloonmc/cause.h"
 #include "balloonmc/constants.h"
 #include "balloonmc/sampling.h"
 #include "../cli/cli.h"
+#include "balloonmc/timeutil.h"
 #include "tui.h"
 
 static volatile sig_atomic_t got_signal;
@@ -27,15 +27,6 @@ static void
 on_signal(int sig)
 {
 	got_signal = sig;
-}
-
-double
-bmc_tui_now(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 void
@@ -393,7 +384,7 @@ job_start(struct bmc_tui *t, int kind)
 	j->env = t->env;
 	j->wx = t->wx;
 	bmc_ensemble_spec_from_mission(&j->mission, &j->spec);
-	j->t0 = bmc_tui_now();
+	j->t0 = bmc_time_monotonic();
 	atomic_store(&j->total, kind == BMC_JOB_RUN ? n : 0);
 	if (kind == BMC_JOB_RUN) {
 		t->nmembers = n;
@@ -469,7 +460,7 @@ collect_landed(struct bmc_tui *t, int final)
 	t->st_ok = t->det_ok && n > 0 &&
 		   bmc_stats_compute(t->members, upto, t->det.landing_lat, t->det.landing_lon, t->wx,
 				     &t->st) == BMC_OK;
-	t->st_time = bmc_tui_now();
+	t->st_time = bmc_time_monotonic();
 	t->risk_ok = 0;
 	if (final && t->st_ok && t->zones != NULL && t->risk != NULL && bmc_zones_count(t->zones) > 0) {
 		bmc_zones_risk(t->zones, t->members, upto, t->det.landing_lat, t->det.landing_lon,
@@ -487,7 +478,7 @@ job_reap(struct bmc_tui *t)
 
 	pthread_join(t->thread, NULL);
 	t->thread_live = 0;
-	el = bmc_tui_now() - j->t0;
+	el = bmc_time_monotonic() - j->t0;
 	/* Keep what the results came from; the next job reuses j. */
 	if (j->kind == BMC_JOB_RUN) {
 		t->run_mission = j->mission;
@@ -850,7 +841,7 @@ bmc_cmd_tui(int argc, char **argv)
 		if (t->thread_live && atomic_load_explicit(&t->job.finished, memory_order_acquire))
 			job_reap(t);
 		if (t->thread_live) {
-			double now = bmc_tui_now();
+			double now = bmc_time_monotonic();
 
 			if (now - last_progress >= 0.1) {
 				last_progress = now;

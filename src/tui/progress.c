@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "balloonmc/timeutil.h"
 #include "tui.h"
 
 static void
@@ -31,7 +32,7 @@ bmc_tui_progress_draw(struct bmc_tui *t, int y, int w)
 	if (t->thread_live) {
 		int done = atomic_load_explicit(&t->job.done, memory_order_acquire);
 		int total = atomic_load_explicit(&t->job.total, memory_order_relaxed);
-		double el = bmc_tui_now() - t->job.t0;
+		double el = bmc_time_monotonic() - t->job.t0;
 		double rate = el > 0 ? done / el : 0;
 		int barw, fill, i;
 

@@ -189,8 +189,6 @@ struct bmc_tui {
 	const char *mission_name;
 };
 
-/* app.c */
-double bmc_tui_now(void);
 void bmc_tui_message(struct bmc_tui *t, int role, const char *fmt, ...)
 	__attribute__((format(printf, 3, 4)));
 int bmc_tui_running(const struct bmc_tui *t);
