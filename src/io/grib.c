@@ -324,6 +324,47 @@ read_message(struct loader *L, codes_handle *h, int fi, int msgno, int field, do
 	return BMC_OK;
 }
 
+/* Walks the message headers of f: a message whose length field says it runs past the end of the
+ * file is refused here, before eccodes allocates that length. Leaves f at the start. */
+static int
+check_lengths(FILE *f, const char *file, char **cause)
+{
+	unsigned char hd[16];
+	unsigned long long len, pos = 0, size;
+	int k, msgno = 0;
+
+	if (fseek(f, 0, SEEK_END) != 0)
+		return BMC_OK;
+	size = (unsigned long long)ftell(f);
+	while (pos + 16 <= size && fseek(f, (long)pos, SEEK_SET) == 0 &&
+	       fread(hd, 1, sizeof hd, f) == sizeof hd && memcmp(hd, "GRIB", 4) == 0) {
+		msgno++;
+		if (hd[7] == 2) {
+			for (len = 0, k = 8; k < 16; k++)
+				len = len << 8 | hd[k];
+		} else if (hd[7] == 1) {
+			len = (unsigned long long)hd[4] << 16 | (unsigned long long)hd[5] << 8 | hd[6];
+			if (len & 0x800000)
+				break; /* a large GRIB 1 message: its length is coded further in */
+		} else {
+			bmc_cause_set(cause, "%s is corrupt or not a GRIB file: message %d (at byte %llu) "
+				      "claims GRIB edition %d; the weather files must be GRIB edition 1 or "
+				      "2.", file, msgno, pos, hd[7]);
+			return BMC_EINPUT;
+		}
+		if (len < 16 || len > size - pos) {
+			bmc_cause_set(cause, "%s is truncated or corrupt after %d GRIB message%s: the "
+				      "next one (at byte %llu) says it is %llu bytes long, but the file has "
+				      "%llu bytes from there; a GRIB file must hold whole messages.", file,
+				      msgno - 1, msgno == 2 ? "" : "s", pos, len, size - pos);
+			return BMC_EINPUT;
+		}
+		pos += len;
+	}
+	rewind(f);
+	return BMC_OK;
+}
+
 static int
 read_file(struct loader *L, int fi, char **cause)
 {
@@ -338,6 +379,10 @@ read_file(struct loader *L, int fi, char **cause)
 	if ((f = fopen(file, "rb")) == NULL) {
 		bmc_cause_set(cause, "cannot open the weather file %s: %s.", file, strerror(errno));
 		return BMC_EINPUT;
+	}
+	if ((rc = check_lengths(f, file, cause)) != BMC_OK) {
+		fclose(f);
+		return rc;
 	}
 	for (;;) {
 		h = codes_handle_new_from_file(ctx, f, PRODUCT_GRIB, &err);

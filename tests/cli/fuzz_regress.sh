@@ -30,4 +30,16 @@ for cut in 100 16817 20000 23856 30000 33831 40000; do
 	expect_exit 2 "$BMC_BIN" wind -w "$T/cut.grib2" --at 35,127,1000 && expect_err "cut.grib2" &&
 		pass "GRIB cut at byte $cut"
 done
+# A message whose length field claims 8 GB: refused before eccodes allocates it.
+if command -v "${PYTHON3:-python3}" >/dev/null 2>&1; then
+	"${PYTHON3:-python3}" - "$G" "$T/huge.grib2" <<'PYEOF'
+import sys
+d = bytearray(open(sys.argv[1], "rb").read())
+d[16817 + 8:16817 + 16] = (8 << 30).to_bytes(8, "big")
+open(sys.argv[2], "wb").write(d)
+PYEOF
+	expect_exit 2 "$BMC_BIN" wind -w "$T/huge.grib2" --at 35,127,1000 &&
+		expect_err "huge.grib2 is truncated or corrupt after 1 GRIB message: the next one \(at byte 16817\) says it is 8589934592 bytes long" &&
+		pass "a GRIB length past the end of the file"
+fi
 finish
