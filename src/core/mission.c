@@ -323,21 +323,30 @@ fail(struct parse *p, const char *fmt, ...)
 }
 
 static int
+min3(int a, int b, int c)
+{
+	int m = a < b ? a : b;
+
+	return m < c ? m : c;
+}
+
+/* Edit distance between two key names (for "did you mean"). */
+static int
 levenshtein(const char *a, const char *b)
 {
-	int la = (int)strlen(a), lb = (int)strlen(b), i, j, prev, tmp, d[64];
+	int la = (int)strlen(a), lb = (int)strlen(b), i, j, diag, up, d[64];
 
 	if (la > 62 || lb > 62)
 		return 99;
 	for (j = 0; j <= lb; j++)
 		d[j] = j;
 	for (i = 1; i <= la; i++) {
-		prev = d[0];
+		diag = d[0];
 		d[0] = i;
 		for (j = 1; j <= lb; j++) {
-			tmp = d[j];
-			d[j] = a[i - 1] == b[j - 1] ? prev : 1 + (prev < d[j] ? (prev < d[j - 1] ? prev : d[j - 1]) : (d[j] < d[j - 1] ? d[j] : d[j - 1]));
-			prev = tmp;
+			up = d[j];
+			d[j] = a[i - 1] == b[j - 1] ? diag : 1 + min3(diag, up, d[j - 1]);
+			diag = up;
 		}
 	}
 	return d[lb];
