@@ -21,11 +21,15 @@ usage(FILE *f)
 		"       balloonmc run    -m MISSION [-n N] [--seed S] [--threads T] [--only SRC[,SRC]]\n"
 		"                        [--json] [--report FILE] [--csv FILE] [--kml FILE] [--geojson FILE]\n"
 		"       balloonmc sensitivity -m MISSION [-n N] [--json] [--report FILE]\n"
-		"       balloonmc scan   -m MISSION --from TIME --to TIME --every HOURS [--json] [--csv FILE]\n"
+		"       balloonmc scan   -m MISSION --from TIME --to TIME --every HOURS [-n N] [--threads T]\n"
+		"                        [--overflight-sample K] [--json] [--csv FILE]\n"
 		"       balloonmc wind   -m MISSION | -w GRIB... --at LAT,LON,ALT_M[,TIME] [--json]\n"
 		"       balloonmc fetch  [--cycle YYYYMMDDHH|latest] [--hours A-B[:STEP]] [--region S,N,W,E]\n"
-		"                        [--resolution 0p25|0p50|1p00] [--ensemble N] [--base-url URL] [--out DIR]\n"
-		"       balloonmc bench  [-m MISSION] [-n N] [--threads T]\n"
+		"                        [--resolution 0p25|0p50|1p00] [--ensemble N] [--levels all|L1,L2,...]\n"
+		"                        [--method filter|idx] [--timeout S] [--retries N] [--base-url URL]\n"
+		"                        [--out DIR] [--json]\n"
+		"       balloonmc bench  [-m MISSION] [-n N] [--threads T] [--json]\n"
+		"Every command takes --set section.key=value (any number of times).\n"
 		"See balloonmc(1) and balloonmc-mission(5).\n");
 }
 
