@@ -54,8 +54,8 @@ bmc_tui_table_sensitivity(struct bmc_tui *t, struct bmc_tui_rect r)
 		const struct bmc_sens_row *row = &s->rows[i];
 		int rank = 0, k, pos = 0;
 
-		/* The position among the single sources (the all-sources row has no rank). */
-		for (k = 0; k < s->nrows; k++) {
+		/* The position among the ranked single sources (the all-sources row has none). */
+		for (k = 0; k < s->nranked; k++) {
 			int ri = s->rank[k];
 
 			if (ri < 0 || ri >= s->nrows || s->rows[ri].source == BMC_SRC_ALL)

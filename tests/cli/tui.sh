@@ -99,6 +99,9 @@ if wait_for 'Sensitivity done' 120; then
 		grep -Eq "^ $row +[0-9.-]" "$T/sens.txt" || fail "the sensitivity table has no $row row"
 	done
 	grep -Eq 'S1 +ST' "$T/sens.txt" || fail "the sensitivity table has no Sobol columns"
+	# The four sources are ranked 1 to 4, each once.
+	ranks=$(grep -E '^ (lift|drag|wind|volume) ' "$T/sens.txt" | awk '{ print $NF }' | sort | tr -d '\n')
+	[ "$ranks" = 1234 ] || fail "the sensitivity ranks are '$ranks', not 1 to 4 once each"
 fi
 
 # A larger terminal: the same parts, and the statistics at the side.
