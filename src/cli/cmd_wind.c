@@ -1,6 +1,7 @@
 /* balloonmc wind: probes the weather at one point (for people and for tests). */
 #include "config.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,9 +22,57 @@ usage(void)
 			"[--json] [--set section.key=value]...\n");
 }
 
+/* Reads an altitude "12000" (m) or a pressure "250hPa" / "40Pa" (*alt = NAN, *p_pa set). */
+static int
+parse_alt(const char *s, double *alt, double *p_pa)
+{
+	char buf[64];
+	size_t n = strlen(s);
+	double scale = 0.0;
+
+	*p_pa = NAN;
+	if (n > 3 && n < sizeof buf && strcmp(s + n - 3, "hPa") == 0)
+		scale = 100.0, n -= 3;
+	else if (n > 2 && n < sizeof buf && strcmp(s + n - 2, "Pa") == 0)
+		scale = 1.0, n -= 2;
+	if (scale == 0.0)
+		return bmc_cli_parse_double(s, alt);
+	snprintf(buf, sizeof buf, "%.*s", (int)n, s);
+	if (bmc_cli_parse_double(buf, p_pa) != 0 || *p_pa <= 0.0)
+		return -1;
+	*p_pa *= scale;
+	*alt = NAN;
+	return *p_pa <= 110000.0 ? 0 : -1;
+}
+
+/* The geometric height where the sampled pressure is p_pa (pressure falls with height, so a
+ * bisection finds it; at a grid node and a level it is that level's height). */
+static int
+height_of_pressure(const bmc_weather *w, double lat, double lon, double t, double p_pa,
+		   double *z)
+{
+	struct bmc_wx_cursor cur = { 0 };
+	struct bmc_wx x;
+	double lo = -2000.0, hi = 100000.0, mid;
+	int k;
+
+	for (k = 0; k < 80; k++) {
+		mid = 0.5 * (lo + hi);
+		if (bmc_weather_sample(w, NULL, &cur, lat, lon, mid, t, &x) != BMC_OK)
+			return -1;
+		if (x.pressure_pa > p_pa)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	*z = 0.5 * (lo + hi);
+	return 0;
+}
+
 /* Parses LAT,LON,ALT_M[,TIME]; returns 0, or -1 after printing the error. */
 static int
-parse_at(const char *s, double *lat, double *lon, double *alt, char *time, size_t tlen)
+parse_at(const char *s, double *lat, double *lon, double *alt, double *p_pa, char *time,
+	 size_t tlen)
 {
 	char buf[256], *f[4], *p;
 	int n = 0;
@@ -43,10 +92,10 @@ parse_at(const char *s, double *lat, double *lon, double *alt, char *time, size_
 		*p++ = '\0';
 	}
 	if (n < 3 || bmc_cli_parse_double(f[0], lat) != 0 || bmc_cli_parse_double(f[1], lon) != 0 ||
-	    bmc_cli_parse_double(f[2], alt) != 0)
+	    parse_alt(f[2], alt, p_pa) != 0)
 		goto bad;
-	if (*lat < -90.0 || *lat > 90.0 || *lon < -360.0 || *lon > 360.0 || *alt < -2000.0 ||
-	    *alt > 200000.0) {
+	if (*lat < -90.0 || *lat > 90.0 || *lon < -360.0 || *lon > 360.0 ||
+	    (isnan(*p_pa) && (*alt < -2000.0 || *alt > 200000.0))) {
 		bmc_cli_error("wind", "--at %s is out of range: latitude -90..90, longitude -360..360, "
 				      "altitude -2000..200000 m.", s);
 		return -1;
@@ -55,8 +104,8 @@ parse_at(const char *s, double *lat, double *lon, double *alt, char *time, size_
 		snprintf(time, tlen, "%s", f[3]);
 	return 0;
 bad:
-	bmc_cli_error("wind", "--at takes LAT,LON,ALT_M[,TIME] (degrees, degrees, metres, ISO 8601 "
-			      "time with offset), not '%s'.", s);
+	bmc_cli_error("wind", "--at takes LAT,LON,ALT_M[,TIME] (degrees, degrees, metres or a "
+			      "pressure such as 250hPa or 40Pa, ISO 8601 time with offset), not '%s'.", s);
 	return -1;
 }
 
@@ -68,7 +117,7 @@ bmc_cmd_wind(int argc, char **argv)
 	const char *files[MAX_W], *at = NULL;
 	char tstr[128], tbuf[64], *cause = NULL;
 	int nfiles = 0, i, r, rc, tz = 0;
-	double lat, lon, alt, t, ground, land;
+	double lat, lon, alt, p_pa, t, ground, land;
 	bmc_weather *w = NULL;
 	struct bmc_wx_extent e;
 	struct bmc_wx_cursor cur = { 0 };
@@ -111,7 +160,7 @@ bmc_cmd_wind(int argc, char **argv)
 		usage();
 		return 2;
 	}
-	if (parse_at(at, &lat, &lon, &alt, tstr, sizeof tstr) != 0)
+	if (parse_at(at, &lat, &lon, &alt, &p_pa, tstr, sizeof tstr) != 0)
 		return 2;
 	if (nfiles > 0) {
 		rc = bmc_weather_grib_alloc(files, nfiles, &w, &cause);
@@ -139,6 +188,8 @@ bmc_cmd_wind(int argc, char **argv)
 	} else {
 		t = m.launch.time;
 	}
+	if (!isnan(p_pa) && height_of_pressure(w, lat, lon, t, p_pa, &alt) != 0)
+		alt = 0.0; /* outside the data: the sample below explains it */
 	/* A probe point outside the data is bad input (exit 2), unlike a flight leaving it (1). */
 	if (bmc_weather_sample(w, NULL, &cur, lat, lon, alt, t, &x) != BMC_OK ||
 	    bmc_weather_ground(w, lat, lon, &ground, &land) != BMC_OK) {

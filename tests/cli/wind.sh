@@ -112,4 +112,27 @@ err_case "LAT,LON" -w "$F" --at 35,127
 err_case "out of range" -w "$F" --at 95,127,1000
 err_case "cannot open" -w "$T/none.grib2" --at 35,127,1000
 err_case "unknown option" -w "$F" --at 35,127,1000 --bogus
+err_case "250hPa or 40Pa" -w "$F" --at 35,127,abchPa
+err_case "250hPa or 40Pa" -w "$F" --at 35,127,-5hPa
+
+# Probing by pressure level: at a node, the level's own values, as grib_get_data prints them.
+for probe in "250 35 127.5" "850 32.5 125" "10 37.5 130" "500 -10 -60"; do
+	set -- $probe
+	lon_data=$3
+	case "$3" in -*) lon_data=$(awk -v x="$3" 'BEGIN { print x + 360 }') ;; esac
+	if expect_exit 0 "$BMC_BIN" wind -w "$F" --at "$2,$3,${1}hPa" --json; then
+		for pair in "u u_ms" "v v_ms" "t temperature_k"; do
+			set -- $probe
+			fld=${pair% *} key=${pair#* }
+			want=$(value "$fld" "$1" "$2" "$lon_data")
+			got=$(json_get "j['$key']")
+			"${PYTHON3:-python3}" -c "import sys; sys.exit(0 if abs($got - ($want)) < 1e-3 else 1)" ||
+				fail "--at $2,$3,${1}hPa: $key $got, grib_get_data $want"
+		done
+		got=$(json_get "j['pressure_pa']")
+		"${PYTHON3:-python3}" -c "import sys; sys.exit(0 if abs($got - $1 * 100) < 1e-3 else 1)" ||
+			fail "--at $2,$3,${1}hPa: pressure $got"
+	fi
+done
+pass "probes by pressure level match grib_get_data"
 finish
