@@ -31,7 +31,7 @@ lift_density(double z, double r_gas)
 }
 
 /* Thesis, section II.E and Table 1: maximum volume 1356.3 m3, balloon mass 11.34 kg, lifting gas
- * 3.74 kg, total 25.08 kg. The brief's acceptance is 2% on each. */
+ * 3.74 kg, total 25.08 kg. Each is checked to 2%. */
 START_TEST(test_table1)
 {
 	struct bmc_envelope e;

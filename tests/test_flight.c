@@ -401,7 +401,7 @@ END_TEST
 
 /* The default (adaptive) dynamics against eq. (8) in full at a 1000x tighter tolerance, in the
  * real GFS winds of the default mission, over members that vary the lift, the drag and the
- * volume as an ensemble does: issue 8 allows 100 m median and 300 m at the 95th percentile; we
+ * volume as an ensemble does: the accuracy target is 100 m median and 300 m at the 95th percentile; we
  * ask every member to stay within 100 m. The zeroth-order model (wind-following, dvz/dt = 0) is
  * checked to be far off, so the test can tell the two apart. */
 START_TEST(test_adaptive_vs_full)

@@ -1,5 +1,5 @@
 #!/bin/sh
-# The bad-input matrix (issue 9): every row asserts the message (it names the file, key or line,
+# The bad-input matrix: every row asserts the message (it names the file, key or line,
 # says what was wrong and what is allowed), the documented exit status (2 bad input or usage,
 # 1 a failed computation or an output that cannot be written, 130 interrupted) and that no
 # output file, partial or temporary, is left behind.

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Numerical robustness (issue 9): flights that never float, rise above the top of the data, land
+# Numerical robustness: flights that never float, rise above the top of the data, land
 # at sea, reach the pole or cross the antimeridian end cleanly with a stated reason, the
 # documented exit status and finite JSON numbers. Every command runs under timeout 60.
 . "$BMC_SRCDIR/tests/cli/lib.sh"
