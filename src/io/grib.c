@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <math.h>
 #include <setjmp.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -162,7 +163,9 @@ add_rec(struct loader *L, const struct rec *r)
 }
 
 /* Reads one message of a field we use into a record; returns BMC_OK, or an error with cause. */
-/* eccodes aborts on some corrupt packings; its assertion hook jumps back here instead. */
+/* eccodes aborts on some corrupt packings, and its decoders can fault on others (its own tools
+ * crash on them too): the assertion hook and a fault handler, set only while one message's values
+ * are decoded, jump back to the loader, which refuses the file. */
 static __thread sigjmp_buf *assert_jump;
 static __thread char assert_text[256];
 
@@ -176,20 +179,34 @@ on_codes_assertion(const char *message)
 	abort();
 }
 
+static void
+on_decode_fault(int sig)
+{
+	static const char text[] = "the eccodes decoder faulted on its data";
+
+	if (assert_jump != NULL) {
+		memcpy(assert_text, text, sizeof text);
+		siglongjmp(*assert_jump, 2);
+	}
+	signal(sig, SIG_DFL);
+	raise(sig);
+}
+
 /* Bytes of zeros after the copy of a message: eccodes's decoders of some packings read past the
  * end of a corrupt message before they notice. */
 #define MESSAGE_PAD 65536
 
-/* Decodes the values of h from a zero-padded copy of its message, with eccodes's assertions
- * turned into an error. */
+/* Decodes the values of h from a zero-padded copy of its message, with eccodes's assertions and
+ * faults turned into an error. */
 static int
 guarded_get_values(struct loader *L, codes_handle *h, double *buf, size_t *k)
 {
 	codes_handle *volatile copy = NULL;
+	struct sigaction sa, old_segv, old_bus;
 	const void *msg;
 	size_t len;
 	sigjmp_buf jb;
-	int rc;
+	int rc, jumped;
 
 	assert_text[0] = '\0';
 	if (codes_get_message(h, &msg, &len) != 0)
@@ -206,14 +223,25 @@ guarded_get_values(struct loader *L, codes_handle *h, double *buf, size_t *k)
 	memset(L->msg + len, 0, MESSAGE_PAD);
 	if ((copy = codes_handle_new_from_message(NULL, L->msg, len)) == NULL)
 		return -1;
-	if (sigsetjmp(jb, 0) != 0) {
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = on_decode_fault;
+	sigemptyset(&sa.sa_mask);
+	sigaction(SIGSEGV, &sa, &old_segv);
+	sigaction(SIGBUS, &sa, &old_bus);
+	if ((jumped = sigsetjmp(jb, 1)) != 0) {
 		assert_jump = NULL;
-		codes_handle_delete(copy);
+		sigaction(SIGSEGV, &old_segv, NULL);
+		sigaction(SIGBUS, &old_bus, NULL);
+		/* After a fault the handle's state is unknown: it is left, not freed. */
+		if (jumped == 1)
+			codes_handle_delete(copy);
 		return -1;
 	}
 	assert_jump = &jb;
 	rc = codes_get_double_array(copy, "values", buf, k);
 	assert_jump = NULL;
+	sigaction(SIGSEGV, &old_segv, NULL);
+	sigaction(SIGBUS, &old_bus, NULL);
 	codes_handle_delete(copy);
 	return rc;
 }
@@ -357,6 +385,13 @@ check_lengths(FILE *f, const char *file, char **cause)
 				      "next one (at byte %llu) says it is %llu bytes long, but the file has "
 				      "%llu bytes from there; a GRIB file must hold whole messages.", file,
 				      msgno - 1, msgno == 2 ? "" : "s", pos, len, size - pos);
+			return BMC_EINPUT;
+		}
+		if (fseek(f, (long)(pos + len - 4), SEEK_SET) != 0 || fread(hd, 1, 4, f) != 4 ||
+		    memcmp(hd, "7777", 4) != 0) {
+			bmc_cause_set(cause, "%s is corrupt: GRIB message %d (at byte %llu, %llu bytes "
+				      "long) does not end with its 7777 marker; a GRIB file must hold "
+				      "whole messages.", file, msgno, pos, len);
 			return BMC_EINPUT;
 		}
 		pos += len;
