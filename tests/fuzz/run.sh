@@ -1,8 +1,10 @@
 #!/bin/sh
-# Builds the libFuzzer targets with clang (AddressSanitizer + UBSan) and runs each for SECONDS
-# on a copy of its seed corpus. Usage: tests/fuzz/run.sh [SECONDS] (from the top of the tree).
+# Builds the libFuzzer targets with clang (AddressSanitizer + UBSan) and runs each on a copy of
+# its seed corpus. Usage (from the top of the tree):
+#   tests/fuzz/run.sh --ci      a fixed number of inputs from a fixed seed: the same run every time
+#   tests/fuzz/run.sh SECONDS   explore for SECONDS per target from a random seed
 set -u
-secs=${1:-30}
+mode=${1:---ci}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 dir="$top/_ci/fuzz"
 rm -rf "$dir" && mkdir -p "$dir" || exit 1
@@ -23,8 +25,15 @@ for t in mission grib zones; do
 		libballoonmc.a $libs -o "fuzz_$t" || { status=1; continue; }
 	mkdir -p "corpus_$t" "crash_$t"
 	cp "$top/tests/fuzz/corpus/$t/"* "corpus_$t/"
-	echo "== fuzz_$t: ${secs}s"
-	if ! ./"fuzz_$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
+	if [ "$mode" = --ci ]; then
+		case $t in grib) runs=3000 ;; *) runs=60000 ;; esac
+		limit="-seed=1 -runs=$runs"
+		echo "== fuzz_$t: $runs inputs from seed 1"
+	else
+		limit="-max_total_time=$mode"
+		echo "== fuzz_$t: ${mode}s"
+	fi
+	if ! ./"fuzz_$t" $limit -timeout=10 -rss_limit_mb=2048 \
 		-artifact_prefix="crash_$t/" "corpus_$t" >"fuzz_$t.log" 2>&1; then
 		tail -40 "fuzz_$t.log"
 		echo "fuzz_$t found a crash: $(ls "crash_$t")"
