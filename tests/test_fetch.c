@@ -473,6 +473,28 @@ START_TEST(test_check_grib)
 	bmc_cause_free(&cause);
 	r.all_levels = 1;
 	ck_assert_int_eq(bmc_fetch_check_grib(FIXTURE, &r, &c, 72, &cause), BMC_OK);
+	/* The region: the global fixture holds any; the 20-50 N, 110-150 E fixture (grib_get) only
+	 * regions inside it (within a grid step), so a cached file for a smaller region is not
+	 * taken for a larger one. */
+	r.has_region = 1;
+	r.south = -80, r.north = 80, r.west = -170, r.east = 170;
+	ck_assert_int_eq(bmc_fetch_check_grib(FIXTURE, &r, &c, 72, &cause), BMC_OK);
+	r.south = 30, r.north = 40, r.west = 120, r.east = 135;
+	ck_assert_int_eq(bmc_fetch_check_grib(BMC_TESTDATADIR "/tv-20150630t00.grib2", &r, NULL, -1,
+					      &cause), BMC_OK);
+	r.west = -240, r.east = -225; /* the same longitudes written west of Greenwich */
+	ck_assert_int_eq(bmc_fetch_check_grib(BMC_TESTDATADIR "/tv-20150630t00.grib2", &r, NULL, -1,
+					      &cause), BMC_OK);
+	r.west = 100, r.east = 135;
+	ck_assert_int_eq(bmc_fetch_check_grib(BMC_TESTDATADIR "/tv-20150630t00.grib2", &r, NULL, -1,
+					      &cause), BMC_EFAIL);
+	ck_assert_ptr_nonnull(strstr(cause, "covers latitudes 20 to 50 and longitudes 110 to 150"));
+	bmc_cause_free(&cause);
+	r.south = 10, r.west = 120;
+	ck_assert_int_eq(bmc_fetch_check_grib(BMC_TESTDATADIR "/tv-20150630t00.grib2", &r, NULL, -1,
+					      &cause), BMC_EFAIL);
+	bmc_cause_free(&cause);
+	r.has_region = 0;
 
 	/* The first 100 hPa block only (gh, t, w, u, v: 67047 bytes): one complete level. */
 	snprintf(path, sizeof path, "%s/one-level.grib2", tmpdir);

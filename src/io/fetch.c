@@ -658,12 +658,54 @@ file_head(const char *path, char *buf, size_t n)
 }
 
 /* bmc_fetch_check_grib for the file path, named shown in messages. */
+/* The grid of a message: south, north, west, east (degrees) and the longitude step. */
+static void
+grid_extent(codes_handle *h, double *g)
+{
+	double la1, la2, lo1, lo2, di;
+
+	if (codes_get_double(h, "latitudeOfFirstGridPointInDegrees", &la1) != 0 ||
+	    codes_get_double(h, "latitudeOfLastGridPointInDegrees", &la2) != 0 ||
+	    codes_get_double(h, "longitudeOfFirstGridPointInDegrees", &lo1) != 0 ||
+	    codes_get_double(h, "longitudeOfLastGridPointInDegrees", &lo2) != 0 ||
+	    codes_get_double(h, "iDirectionIncrementInDegrees", &di) != 0)
+		return;
+	g[0] = la1 < la2 ? la1 : la2;
+	g[1] = la1 < la2 ? la2 : la1;
+	g[2] = lo1;
+	g[3] = lo2 < lo1 ? lo2 + 360.0 : lo2;
+	g[4] = di;
+}
+
+/* Whether the grid g (as grid_extent fills it) holds the request's region, within a grid step. */
+static int
+covers(const double *g, const struct bmc_fetch_request *r)
+{
+	double tol = g[4] + 1e-6, w = r->west, e = r->east;
+
+	if (r->south < g[0] - tol || r->north > g[1] + tol)
+		return 0;
+	if (g[3] - g[2] + g[4] >= 360.0 - 1e-6)
+		return 1; /* the whole circle of longitude */
+	if (e < w)
+		e += 360.0;
+	while (w < g[2] - tol) {
+		w += 360.0;
+		e += 360.0;
+	}
+	while (w - 360.0 >= g[2] - tol) {
+		w -= 360.0;
+		e -= 360.0;
+	}
+	return e <= g[3] + tol;
+}
+
 static int
 check_grib(const char *path, const char *shown, const struct bmc_fetch_request *r,
 	   const struct bmc_fetch_cycle *c, int hour, char **cause)
 {
 	static const char *const need[] = { "u", "v", "gh", "t" };
-	double levels[256];
+	double levels[256], grid[5] = { NAN, NAN, NAN, NAN, NAN };
 	unsigned char found[256];
 	int nlev = 0, nmsg = 0, err = 0, i, j, k, complete;
 	codes_handle *h;
@@ -690,6 +732,8 @@ check_grib(const char *path, const char *shown, const struct bmc_fetch_request *
 		codes_get_long(h, "dataDate", &date);
 		codes_get_long(h, "dataTime", &tm);
 		codes_get_long(h, "endStep", &step);
+		if (isnan(grid[0]) && strcmp(sn, "u") == 0)
+			grid_extent(h, grid);
 		codes_handle_delete(h);
 		if (c != NULL && (date != c->year * 10000L + c->month * 100L + c->day ||
 				  tm != c->hour * 100L || (hour >= 0 && step != hour))) {
@@ -732,6 +776,12 @@ check_grib(const char *path, const char *shown, const struct bmc_fetch_request *
 		bmc_cause_set(cause, "%s holds no GRIB message%s%s%s.", shown,
 			      head[0] != '\0' ? " (it begins '" : "", head,
 			      head[0] != '\0' ? "')" : "");
+		return BMC_EFAIL;
+	}
+	if (r->has_region && !isnan(grid[0]) && !covers(grid, r)) {
+		bmc_cause_set(cause, "%s covers latitudes %g to %g and longitudes %g to %g, not the "
+			      "asked region %g,%g,%g,%g (S,N,W,E).", shown, grid[0], grid[1], grid[2],
+			      grid[3], r->south, r->north, r->west, r->east);
 		return BMC_EFAIL;
 	}
 	if (r->all_levels) {
