@@ -123,7 +123,7 @@ struct vel {
 static double
 qs_solve(double kd, double b, double a, double eps, double *r)
 {
-	double x = b / kd, yy = a / kd, q2 = x * x + yy * yy, e2 = eps * eps, q, sp;
+	double ik = 1.0 / kd, x = b * ik, yy = a * ik, q2 = x * x + yy * yy, e2 = eps * eps, q, sp;
 
 	q = 0.5 * (sqrt(e2 * e2 + 4.0 * q2) - e2);
 	sp = sqrt(q + e2);
@@ -308,11 +308,13 @@ balloon_full(const struct bmc_flight_ctx *c, const struct site *s, const struct 
 {
 	const struct bmc_wx *wx = &s->wx;
 	double rx = wx->u_ms - y[VX], ry = wx->v_ms - y[VY], rz = wx->w_ms - y[VZ], speed;
+	double imv = 1.0 / fo->mv, ks;
 
 	speed = sqrt(rx * rx + ry * ry + rz * rz);
-	f[VX] = fo->kd * speed * rx / fo->mv;                  /* (8) with the signed components */
-	f[VY] = fo->kd * speed * ry / fo->mv;
-	f[VZ] = (fo->fnet + fo->kd * speed * rz) / fo->mv;
+	ks = fo->kd * speed * imv;
+	f[VX] = ks * rx;                                       /* (8) with the signed components */
+	f[VY] = ks * ry;
+	f[VZ] = fo->fnet * imv + ks * rz;
 	ax->tau = fo->mv / (fo->kd * (speed > 1e-3 ? speed : 1e-3));
 	if (c->mode == BMC_DYN_ADAPTIVE) {
 		double r0;
@@ -388,25 +390,38 @@ balloon_reduced_first(const struct bmc_flight_ctx *c, const struct site *s, cons
 	wind_rate(s, vz0, &ahx, &ahy);
 	speed = qs_solve(kd, fnet - mv * az, mv * sqrt(ahx * ahx + ahy * ahy), VZ_EPS_ADAPTIVE, &r);
 	v->z = wx->w_ms + r;
-	v->x = wx->u_ms - mv * ahx / (kd * speed);
-	v->y = wx->v_ms - mv * ahy / (kd * speed);
 	ax->tau = mv / (kd * speed);
+	v->x = wx->u_ms - ax->tau * ahx;
+	v->y = wx->v_ms - ax->tau * ahy;
 }
 
-/* The quasi-steady film's dT_b/dt at t: the derivative of the parabola through the anchors. */
-static double
-film_rate(const struct bmc_flight_ctx *c, double t)
+/* The quasi-steady film's dT_b/dt, the derivative of the parabola through the anchors, as
+ * film_ra + film_rb t (after a change of the anchors or of film_rate0). */
+static void
+film_rate_fit(struct bmc_flight_ctx *c)
 {
 	const double *tt = c->film_t, *b = c->film_b;
 	double s12, s01;
 
-	if (c->film_n < 2)
-		return c->film_rate0;
+	c->film_rb = 0.0;
+	if (c->film_n < 2) {
+		c->film_ra = c->film_rate0;
+		return;
+	}
 	s12 = (b[2] - b[1]) / (tt[2] - tt[1]);
+	c->film_ra = s12;
 	if (c->film_n < 3)
-		return s12;
+		return;
 	s01 = (b[1] - b[0]) / (tt[1] - tt[0]);
-	return s12 + (s12 - s01) / (tt[2] - tt[0]) * (2.0 * t - tt[1] - tt[2]);
+	c->film_rb = 2.0 * (s12 - s01) / (tt[2] - tt[0]);
+	c->film_ra = s12 - 0.5 * c->film_rb * (tt[1] + tt[2]);
+}
+
+/* The quasi-steady film's dT_b/dt at t. */
+static double
+film_rate(const struct bmc_flight_ctx *c, double t)
+{
+	return c->film_ra + c->film_rb * t;
 }
 
 /* The step start's linear model of the quasi-steady film's balance T_b at (t, T_gas, T_air). */
@@ -627,6 +642,7 @@ film_anchor(struct bmc_flight_ctx *c, double t, double tb)
 	c->film_b[2] = tb;
 	if (c->film_n < 3)
 		c->film_n++;
+	film_rate_fit(c);
 }
 
 /* The next step's first guess of T_b, from the state st->y at st->t and its evaluation ax. */
@@ -674,6 +690,7 @@ bmc_flight_film_switch(struct bmc_flight_ctx *c, struct bmc_flight_step *st)
 	}
 	c->film_qs = 1;
 	c->film_rate0 = st->f[TF];
+	film_rate_fit(c);
 	/* the first guess: the state at its own rate */
 	c->film_gb = st->y[TF] + st->ax.tau_film * st->f[TF];
 	c->film_gt = st->t;

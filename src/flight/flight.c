@@ -306,7 +306,7 @@ launch(struct bmc_flight_ctx *c, const struct bmc_flight_setup *s, const struct 
 	if (track != NULL && track_push(c, track, 0, y) != 0)
 		return track_oom(cause);
 	st->h = c->dyn ? 0.5 : 2.0;
-	st->errold = 1e-4;
+	st->lerrold = log(1e-4);
 	bmc_flight_error_scales(c, st);
 	return BMC_OK;
 }

@@ -58,7 +58,8 @@ struct bmc_flight_ctx {
 	double sd_a, cd_a, sd_b, cd_b, day0;
 	/* The quasi-steady film (film_qs): T_film = T_b - tau dT_b/dt, dT_b/dt from the parabola
 	 * through T_b at the last three anchors (the ends of accepted steps at least FILM_RATE_MIN_S
-	 * apart; film_n of them, the newest last; with fewer, the slope film_rate0). */
+	 * apart; film_n of them, the newest last; with fewer, the slope film_rate0); the rate is
+	 * film_ra + film_rb t, refitted when they change. */
 	int film_qs, film_n;
 	int film_cand;               /* the last step end had tau below the threshold, film a state */
 	/* The balance's first guess in a step: T_b at its start (gb, t, gas and air temperatures
@@ -68,7 +69,7 @@ struct bmc_flight_ctx {
 	int film_lin;                /* the stages inside a step use that model (film_linear) */
 	double film_gk, film_gpr;    /* the gas's conductivity and Prandtl number at the step start */
 	double film_ge;              /* the exponent of the gas's conductivity in T (the flight's gas) */
-	double film_t[3], film_b[3], film_rate0;
+	double film_t[3], film_b[3], film_rate0, film_ra, film_rb;
 	int rhs_evals;
 	double fail_lat, fail_lon, fail_z, fail_t;
 
@@ -89,7 +90,7 @@ struct bmc_flight_ctx {
 struct bmc_flight_step {
 	double t, h;                 /* time (s after launch), the step being tried */
 	double hnew;                 /* the step after an accepted one */
-	double errold;               /* the last accepted error (PI control) */
+	double lerrold;              /* log of the last accepted error, at least 1e-4 (PI control) */
 	int reject_run;              /* rejections in a row */
 	double rtol, m0;             /* tolerance, launch gas mass (error scales) */
 	double sc[NSTATE];           /* error scale per component (0: not integrated) */

@@ -224,7 +224,7 @@ int
 bmc_flight_step_take(struct bmc_flight_ctx *c, struct bmc_flight_step *st, double tstop,
 		     struct bmc_flight_hit *hit, struct bmc_flight_result *res, char **cause)
 {
-	double max_step = c->m->flight.max_step_s, err, fac, hnew;
+	double max_step = c->m->flight.max_step_s, err, fac, hnew, lerr;
 
 	if (max_step > 0 && st->h > max_step)
 		st->h = max_step;
@@ -254,7 +254,8 @@ bmc_flight_step_take(struct bmc_flight_ctx *c, struct bmc_flight_step *st, doubl
 		}
 		return BMC_FLIGHT_RETRY;
 	}
-	hnew = st->h * (err > 0 ? 0.9 * pow(err, -0.17) * pow(st->errold, 0.04) : 5.0);
+	lerr = log(err > 1e-4 ? err : 1e-4);
+	hnew = st->h * (err > 0 ? 0.9 * exp(0.04 * st->lerrold - 0.17 * log(err)) : 5.0);
 	if (hnew > 5 * st->h)
 		hnew = 5 * st->h;
 	if (st->reject_run > 0 && hnew > st->h)
@@ -263,7 +264,7 @@ bmc_flight_step_take(struct bmc_flight_ctx *c, struct bmc_flight_step *st, doubl
 	if (hnew < 0.2 * st->h)
 		hnew = 0.2 * st->h;
 	st->hnew = hnew;
-	st->errold = err > 1e-4 ? err : 1e-4;
+	st->lerrold = lerr; /* log(errold), errold = max(err, 1e-4) */
 
 	/* Events inside the step: the earliest wins; the step is redone to end on it. */
 	bmc_flight_event_find(c, st, st->h, hit);

@@ -154,7 +154,7 @@ bmc_flight_start_state(struct bmc_flight_ctx *c, const struct bmc_flight_setup *
 	if (bmc_flight_rhs(c, t, y, st->f, &st->ax))
 		return outside(c, lat, lon, z, t, res, cause);
 	st->h = c->dyn ? 0.5 : 2.0;
-	st->errold = 1e-4;
+	st->lerrold = log(1e-4);
 	bmc_flight_error_scales(c, st);
 	return BMC_OK;
 }
