@@ -452,6 +452,8 @@ film_linear(struct bmc_flight_ctx *c, double t, const double *y, const struct si
 	u = (y[TG] - c->film_gtg) / c->film_gtg;
 	air.k_gas = c->film_gk * (1.0 + c->film_ge * u * (1.0 + 0.5 * (c->film_ge - 1.0) * u));
 	air.pr_gas = c->film_gpr;
+	ax->k_gas = air.k_gas;
+	ax->pr_gas = air.pr_gas;
 	air.rho_gas = wx->pressure_pa / (c->r_gas * y[TG]);
 	tg.a_eff = fo->geo.effective_area_m2;
 	ax->t_film_b = tb;
@@ -491,6 +493,8 @@ heat_flows(struct bmc_flight_ctx *c, double t, const double *y, const struct sit
 	air.g = s->g;
 	air.speed_ms = speed;
 	bmc_thermal_gas_props(c->gas, y[TG], &air.k_gas, &air.pr_gas);
+	ax->k_gas = air.k_gas;
+	ax->pr_gas = air.pr_gas;
 	air.rho_gas = wx->pressure_pa / (c->r_gas * y[TG]);
 	tg.r_max = fo->geo.max_radius_m;
 	tg.a_top = fo->geo.top_area_m2;
@@ -657,7 +661,8 @@ film_guess_from(struct bmc_flight_ctx *c, const struct bmc_flight_step *st,
 	c->film_gkg = ax->dtb_dtgas;
 	c->film_gka = ax->dtb_dtair;
 	c->film_gtau = ax->tau_film;
-	bmc_thermal_gas_props(c->gas, st->y[TG], &c->film_gk, &c->film_gpr);
+	c->film_gk = ax->k_gas; /* ax evaluated the heat flows at st->y */
+	c->film_gpr = ax->pr_gas;
 	c->film_grest = film_rate(c, st->t) - ax->dtb_dtgas * st->f[TG] - ax->dtb_dtair * ax->dta_dt;
 }
 

@@ -84,7 +84,9 @@ bmc_flight_event_find(struct bmc_flight_ctx *c, const struct bmc_flight_step *st
 	hit->kind = BMC_FEV_NONE;
 	hit->idx = -1;
 	hit->th = 2.0;
-	if (c->orography)
+	/* the ground under the step's end (only where it could be reached: the landing tests below
+	 * and in the event's action compare heights under ground_max alone) */
+	if (c->orography && !(y1[Z] > c->ground_max))
 		c->ground = ground_at(c, y1[LAT], y1[LON]);
 	/* Before termination a balloon lands only below both the launch site and the ground (a
 	 * coarse model ground may lie above the real launch site). */

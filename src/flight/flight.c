@@ -218,6 +218,7 @@ ctx_init(struct bmc_flight_ctx *c, const struct bmc_flight_setup *s, const struc
 	bmc_weather_extent(c->w, &ext);
 	c->orography = ext.gridded && ext.has_orography;
 	c->ground = m->launch.elevation_m;
+	c->ground_max = fmax(ext.ground_max_m, m->launch.elevation_m) + 1.0;
 
 	c->term_alt = m->flight.termination == BMC_TERM_ALTITUDE;
 	c->t_film_max = m->film.max_temperature_k;

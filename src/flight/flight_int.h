@@ -28,6 +28,7 @@ struct bmc_flight_aux {
 	double tau_film;         /* the film's thermal time constant c_f m_f / -(dQ_net/dT_film), s */
 	double dtb_dtgas, dtb_dtair; /* the quasi-steady film: T_b's sensitivities */
 	double dta_dt;           /* the air temperature's rate of change along the path, K/s */
+	double k_gas, pr_gas;    /* the gas's conductivity and Prandtl number the heat flows used */
 };
 
 /* Everything one flight needs; lives on the stack of bmc_flight_run. */
@@ -75,6 +76,7 @@ struct bmc_flight_ctx {
 
 	/* Events (events.c) */
 	int orography;               /* the weather has a ground height */
+	double ground_max;           /* above this (m) no ground or launch site matters to the events */
 	double ground;               /* ground height under the last step's end */
 	int term_alt;                /* termination by altitude */
 	double t_term;               /* termination time, s after launch (HUGE_VAL for none) */

@@ -263,6 +263,7 @@ bmc_weather_extent(const bmc_weather *w, struct bmc_wx_extent *e)
 	e->nmembers = g->nmem;
 	e->top_pa = g->lev_pa[g->nlev - 1];
 	e->has_orography = g->orog != NULL;
+	e->ground_max_m = g->orog_max;
 	e->has_land_mask = g->lsm != NULL;
 	e->has_w = g->has_w;
 }

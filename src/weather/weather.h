@@ -64,6 +64,7 @@ struct bmc_wx_extent {
 	int ntimes, nlevels, nmembers;
 	double top_pa;        /* lowest pressure level */
 	int has_orography, has_land_mask, has_w;
+	double ground_max_m;   /* no ground height the data give is above this */
 };
 
 /* One weather file as read, for provenance. */

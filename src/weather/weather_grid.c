@@ -376,7 +376,7 @@ cell_update(const struct bmc_grid *g, const struct bmc_wind_pert *p, struct bmc_
 
 /* One slice of the cell at (fx, fy, z): what slice() gives, from the coefficients (the first loop
  * runs over the fields side by side). */
-static void
+static inline __attribute__((always_inline)) void
 cell_eval(const struct bmc_wx_cell *cl, int s, double fx, double fy, double z, struct colv *o)
 {
 	const double (*q)[BMC_WX_CELL_FIELDS] = cl->c[s];

@@ -29,6 +29,7 @@ struct bmc_grid {
 	 * height, for the extensions: t_bot, lnp_bot, t_top, lnp_top. */
 	float *ext;
 	float *orog;             /* [lat][lon] metres, or NULL */
+	double orog_max;         /* its highest node (0 without it) */
 	float *lsm;              /* [lat][lon] 0..1, or NULL */
 	int has_w;
 	char first_file[256];    /* for messages */
