@@ -415,6 +415,57 @@ START_TEST(test_gas_props)
 }
 END_TEST
 
+START_TEST(test_intake_model)
+{
+	/* The stages' (B6) from the second-order model about t_s against the full formula, helium
+	 * and hydrogen, 180-330 K, within +-1% of t_s (more than a step moves the gas): the
+	 * dropped third order of the group is below 35 |u|^3, a third of that after the cube root,
+	 * so the model is within 35/3 |u|^3 (1.2e-5 at u = 1%) plus rounding. */
+	static const int gases[2] = { BMC_GAS_HELIUM, BMC_GAS_HYDROGEN };
+	struct bmc_thermal_film f;
+	struct bmc_thermal_intake_model im;
+	char *cause = NULL;
+	double worst = 0.0;
+
+	film_props(0.05, 0.88, 0.15, 0.78, 0.15);
+	mis.thermal.model = BMC_THERMAL_CORRECTED;
+	for (int gi = 0; gi < 2; gi++) {
+		mis.balloon.gas = gases[gi];
+		ck_assert_int_eq(bmc_thermal_film_init(&mis, &f, &cause), BMC_OK);
+		ck_assert_int_eq(f.gas, gases[gi]);
+		for (double ts = 180.0; ts <= 330.0; ts += 30.0) {
+			double r = bmc_gas_props(f.gas)->r, k, pr;
+
+			bmc_thermal_gas_props(f.gas, ts, &k, &pr);
+			bmc_thermal_intake_model_init(&f, r, ts, pr, &im);
+			for (double u = -0.01; u <= 0.0100001; u += 0.0025) {
+				struct bmc_thermal_air a;
+				struct bmc_thermal_geom g;
+				double tg = ts * (1.0 + u), p = 1170.0, full, model, rel;
+
+				memset(&a, 0, sizeof a);
+				memset(&g, 0, sizeof g);
+				a.k_gas = k;
+				a.pr_gas = pr;
+				a.g = 9.71;
+				a.rho_gas = p / (r * tg);
+				g.a_eff = 480.0;
+				full = bmc_thermal_gas_intake(&f, &a, &g, tg, tg + 7.5, 0.0);
+				model = bmc_thermal_intake_model_eval(&im, k, 480.0, p, 9.71, tg, tg + 7.5);
+				ck_assert(full > 0);
+				rel = fabs(model / full - 1.0);
+				if (rel > worst)
+					worst = rel;
+				ck_assert_msg(rel <= 35.0 / 3.0 * fabs(u * u * u) + 1e-14,
+					      "gas %d, t_s %g K, u %g: the model is %g off", gases[gi], ts,
+					      u, rel);
+			}
+		}
+	}
+	ck_assert_msg(worst > 1e-7, "the comparison saw no difference at all (%g)", worst);
+}
+END_TEST
+
 int
 main(void)
 {
@@ -430,6 +481,7 @@ main(void)
 	tcase_add_test(tc, test_float_balance_corrected);
 	tcase_add_test(tc, test_film_vary);
 	tcase_add_test(tc, test_heat_capacity);
+	tcase_add_test(tc, test_intake_model);
 	suite_add_tcase(s, tc);
 	return bmc_test_run(s);
 }

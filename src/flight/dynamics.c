@@ -433,35 +433,42 @@ film_guess(const struct bmc_flight_ctx *c, double t, double t_gas, double t_air)
 }
 
 /* Inside a step (film_lin: the stages before its end) the quasi-steady film's balance is the
- * linear model, not solved; only the gas's intake (B6) is evaluated. The step's end solves the
- * balance, so the embedded error estimate sees what the model misses. */
+ * linear model, not solved; only the gas's intake (B6) is evaluated, its gas properties to the
+ * second order about the step start. The step's end solves the balance, so the embedded error
+ * estimate sees what the model misses. */
 static void
 film_linear(struct bmc_flight_ctx *c, double t, const double *y, const struct site *s,
 	    const struct forces *fo, double *f, struct bmc_thermal_q *q, struct bmc_flight_aux *ax)
 {
 	const struct bmc_wx *wx = &s->wx;
 	struct bmc_thermal_air air;
-	struct bmc_thermal_geom tg;
 	double rate = film_rate(c, t), tb = film_guess(c, t, y[TG], wx->temperature_k), u;
 
-	air.t_air_k = wx->temperature_k;
-	air.mu_air = c->film.model == BMC_THERMAL_THESIS ? bmc_air_viscosity(wx->temperature_k) : 0.0;
-	air.g = s->g;
 	/* the gas's conductivity k_s (T/T_s)^e about the step start's T_s, to the second order in
 	 * (T - T_s)/T_s (the third, below 1e-8 relative for the < 1% a step moves it, is dropped) */
-	u = (y[TG] - c->film_gtg) / c->film_gtg;
+	u = (y[TG] - c->film_gtg) * c->film_im.inv_t_s;
 	air.k_gas = c->film_gk * (1.0 + c->film_ge * u * (1.0 + 0.5 * (c->film_ge - 1.0) * u));
 	air.pr_gas = c->film_gpr;
 	ax->k_gas = air.k_gas;
 	ax->pr_gas = air.pr_gas;
-	air.rho_gas = wx->pressure_pa / (c->r_gas * y[TG]);
-	tg.a_eff = fo->geo.effective_area_m2;
 	ax->t_film_b = tb;
 	ax->tau_film = c->film_gtau;
 	ax->dtb_dtgas = c->film_gkg;
 	ax->dtb_dtair = c->film_gka;
 	ax->t_film = tb - c->film_gtau * rate;
-	q->in = bmc_thermal_gas_intake(&c->film, &air, &tg, y[TG], ax->t_film, 0.0);
+	if (c->film.model != BMC_THERMAL_THESIS) {
+		q->in = bmc_thermal_intake_model_eval(&c->film_im, air.k_gas, fo->geo.effective_area_m2,
+						      wx->pressure_pa, s->g, y[TG], ax->t_film);
+	} else {
+		struct bmc_thermal_geom tg;
+
+		air.t_air_k = wx->temperature_k;
+		air.mu_air = bmc_air_viscosity(wx->temperature_k);
+		air.g = s->g;
+		air.rho_gas = wx->pressure_pa / (c->r_gas * y[TG]);
+		tg.a_eff = fo->geo.effective_area_m2;
+		q->in = bmc_thermal_gas_intake(&c->film, &air, &tg, y[TG], ax->t_film, 0.0);
+	}
 	f[TF] = rate;
 }
 
@@ -663,6 +670,7 @@ film_guess_from(struct bmc_flight_ctx *c, const struct bmc_flight_step *st,
 	c->film_gtau = ax->tau_film;
 	c->film_gk = ax->k_gas; /* ax evaluated the heat flows at st->y */
 	c->film_gpr = ax->pr_gas;
+	bmc_thermal_intake_model_init(&c->film, c->r_gas, st->y[TG], c->film_gpr, &c->film_im);
 	c->film_grest = film_rate(c, st->t) - ax->dtb_dtgas * st->f[TG] - ax->dtb_dtair * ax->dta_dt;
 }
 

@@ -70,6 +70,7 @@ struct bmc_flight_ctx {
 	int film_lin;                /* the stages inside a step use that model (film_linear) */
 	double film_gk, film_gpr;    /* the gas's conductivity and Prandtl number at the step start */
 	double film_ge;              /* the exponent of the gas's conductivity in T (the flight's gas) */
+	struct bmc_thermal_intake_model film_im; /* (B6) about the step start (the corrected model) */
 	double film_t[3], film_b[3], film_rate0, film_ra, film_rb;
 	int rhs_evals;
 	double fail_lat, fail_lon, fail_z, fail_t;

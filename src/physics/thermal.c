@@ -347,6 +347,35 @@ bmc_thermal_film_quasi_steady(const struct bmc_thermal_film *f, const struct bmc
 	return t;
 }
 
+void
+bmc_thermal_intake_model_init(const struct bmc_thermal_film *f, double r_gas, double t_s,
+			      double pr_gas, struct bmc_thermal_intake_model *m)
+{
+	const struct bmc_gas_props *g = bmc_gas_props(f->gas);
+	double mu = bmc_thermal_gas_viscosity(f->gas, t_s), a = t_s / (t_s + g->sutherland_k);
+	/* mu / mu_s = (1 + u)^1.5 / (1 + a u) = 1 + b1 u + b2 u^2 + ... */
+	double b1 = 1.5 - a, b2 = 0.375 - 1.5 * a + a * a;
+	/* ln of (1 + u)^-3 (mu / mu_s)^-2 = -(3 + 2 b1) u + (1.5 - 2 b2 + b1^2) u^2 + ... */
+	double l1 = -(3.0 + 2.0 * b1), l2 = 1.5 - 2.0 * b2 + b1 * b1;
+
+	m->t_s = t_s;
+	m->inv_t_s = 1.0 / t_s;
+	m->c0 = 1.0 / (r_gas * r_gas * t_s * t_s * t_s * mu * mu);
+	m->c1 = l1;
+	m->c2 = l2 + 0.5 * l1 * l1;
+	m->pr = pr_gas;
+}
+
+double
+bmc_thermal_intake_model_eval(const struct bmc_thermal_intake_model *m, double k_gas, double a_eff,
+			      double p_pa, double g, double t_gas, double t_film)
+{
+	double u = (t_gas - m->t_s) * m->inv_t_s, d = t_film - t_gas;
+
+	return d * a_eff * 0.13 * k_gas *
+	       bmc_cbrt(m->c0 * (1.0 + u * (m->c1 + m->c2 * u)) * p_pa * p_pa * g * fabs(d) * m->pr);
+}
+
 double
 bmc_thermal_gas_intake(const struct bmc_thermal_film *f, const struct bmc_thermal_air *a,
 		       const struct bmc_thermal_geom *g, double t_gas, double t_film, double mu_in)

@@ -124,6 +124,19 @@ double bmc_thermal_film_quasi_steady(const struct bmc_thermal_film *f, const str
 double bmc_thermal_gas_intake(const struct bmc_thermal_film *f, const struct bmc_thermal_air *a,
 			      const struct bmc_thermal_geom *g, double t_gas, double t_film,
 			      double mu_in);
+/* (B6) near a gas temperature t_s (the corrected model, whose internal group has the gas's own
+ * viscosity): its group rho_gas^2 / (T mu^2) = p^2 / (R^2 T^3 mu(T)^2) as c0 p^2 (1 + c1 u + c2 u^2),
+ * u = (T - t_s) / t_s, to the second order (the third is below 35 |u|^3 relative, 3.5e-5 for the
+ * < 1% a step moves T, 1.2e-5 after the intake's cube root; tests/test_thermal). A step's stages evaluate it without the viscosity's
+ * root and divisions. */
+struct bmc_thermal_intake_model {
+	double t_s, inv_t_s, c0, c1, c2, pr;
+};
+void bmc_thermal_intake_model_init(const struct bmc_thermal_film *f, double r_gas, double t_s,
+				   double pr_gas, struct bmc_thermal_intake_model *m);
+/* The intake from the model at gas temperature t_gas, pressure p_pa, gravity g and conductivity k_gas. */
+double bmc_thermal_intake_model_eval(const struct bmc_thermal_intake_model *m, double k_gas,
+				     double a_eff, double p_pa, double g, double t_gas, double t_film);
 #define BMC_THERMAL_BALANCE_TOL_K 1e-6
 #define BMC_THERMAL_BALANCE_ITER 20
 #define BMC_THERMAL_BALANCE_MAX_STEP_K 50.0
