@@ -217,8 +217,8 @@ START_TEST(test_film_slope_and_balance)
 			ck_assert_double_eq_tol(t, qs.t_balance, 1e-12);
 			bmc_thermal_fluxes(&f, &r, &a, &g, qs.t_balance, tgas, &q);
 			/* within BMC_THERMAL_BALANCE_TOL_K of the root */
-			ck_assert_msg(fabs(q.film_net) < 1e-6 * fabs(q.dnet_dtf), "net %g W at the balance",
-				      q.film_net);
+			ck_assert_msg(fabs(q.film_net) < BMC_THERMAL_BALANCE_TOL_K * fabs(q.dnet_dtf),
+				      "net %g W at the balance", q.film_net);
 			ck_assert_double_eq_tol(qs.tau, cap / -q.dnet_dtf, 1e-3 * qs.tau); /* at the last iterate */
 			/* the balance's sensitivity to the gas temperature, against a moved balance */
 			{
