@@ -137,7 +137,7 @@ void bmc_thermal_intake_model_init(const struct bmc_thermal_film *f, double r_ga
 /* The intake from the model at gas temperature t_gas, pressure p_pa, gravity g and conductivity k_gas. */
 double bmc_thermal_intake_model_eval(const struct bmc_thermal_intake_model *m, double k_gas,
 				     double a_eff, double p_pa, double g, double t_gas, double t_film);
-/* 1e-4 K: (B6) moves by about 1e-5 of itself, far inside the integrator's 3 mK a step */
+/* 1e-4 K: (B6) then moves the gas by under 1 mK a step, inside the integrator's 3 mK a step */
 #define BMC_THERMAL_BALANCE_TOL_K 1e-4
 #define BMC_THERMAL_BALANCE_ITER 20
 #define BMC_THERMAL_BALANCE_MAX_STEP_K 50.0
