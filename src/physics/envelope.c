@@ -359,6 +359,10 @@ bmc_envelope_bubble_init(const struct bmc_envelope *env, double volume_factor,
 	b->r_ratio = fmin(env->max_radius_m / (0.5 * BUBBLE_D * cd), 1.0);
 	b->s_ratio = fmin(env->surface_area_m2 / (BUBBLE_S * cd * cd), 1.0);
 	b->l_ratio = fmin(env->gore_length_m / (BUBBLE_L * cd), 1.0);
+	b->inv_vmax = 1.0 / b->vmax_m3;
+	b->inv_r_ratio = 1.0 / b->r_ratio;
+	b->inv_s_ratio = 1.0 / b->s_ratio;
+	b->inv_l_ratio = 1.0 / b->l_ratio;
 	b->shapes = NULL;
 }
 
@@ -384,13 +388,13 @@ bmc_envelope_bubble_geometry(const struct bmc_envelope_bubble *b, double v_m3,
 		g->top_area_dlnv = 0.0;
 		return;
 	}
-	x = bmc_cbrt(v_m3 / b->vmax_m3);
-	r = x / b->r_ratio;
+	x = bmc_cbrt(v_m3 * b->inv_vmax);
+	r = x * b->inv_r_ratio;
 	r = b->r_full_m * (r < 1.0 ? r : 1.0);
-	as = x * x / b->s_ratio;
+	as = x * x * b->inv_s_ratio;
 	as = b->s_full_m2 * (as < 1.0 ? as : 1.0);
 	/* fraction of the film deployed: (1 - cos(pi L_b / L_gore)) / 2, 1 at full inflation */
-	frac = x / b->l_ratio;
+	frac = x * b->inv_l_ratio;
 	frac = frac < 1.0 ? 0.5 * (1.0 - bmc_cospi01(frac)) : 1.0;
 	g->volume_m3 = v_m3;
 	g->max_radius_m = r;

@@ -75,6 +75,7 @@ struct bmc_envelope_bubble {
 	double vmax_m3;
 	double r_full_m, s_full_m2;
 	double r_ratio, s_ratio, l_ratio; /* min(1, design / bubble relation at full inflation) */
+	double inv_vmax, inv_r_ratio, inv_s_ratio, inv_l_ratio; /* their reciprocals, for the flight */
 	const struct bmc_envelope *shapes; /* the solved ascent shapes, or NULL for the relations */
 };
 
