@@ -315,12 +315,14 @@ balloon_full(const struct bmc_flight_ctx *c, const struct site *s, const struct 
 	f[VX] = ks * rx;                                       /* (8) with the signed components */
 	f[VY] = ks * ry;
 	f[VZ] = fo->fnet * imv + ks * rz;
-	ax->tau = fo->mv / (fo->kd * (speed > 1e-3 ? speed : 1e-3));
-	if (c->mode == BMC_DYN_ADAPTIVE) {
-		double r0;
+	if (!c->inner) { /* tau and vz_qs serve the dynamics' switch at the step's end */
+		ax->tau = fo->mv / (fo->kd * (speed > 1e-3 ? speed : 1e-3));
+		if (c->mode == BMC_DYN_ADAPTIVE) {
+			double r0;
 
-		qs_solve(fo->kd, fo->fnet, 0.0, VZ_EPS_ADAPTIVE, &r0);
-		ax->vz_qs = wx->w_ms + r0;
+			qs_solve(fo->kd, fo->fnet, 0.0, VZ_EPS_ADAPTIVE, &r0);
+			ax->vz_qs = wx->w_ms + r0;
+		}
 	}
 	v->x = y[VX];
 	v->y = y[VY];
@@ -432,7 +434,7 @@ film_guess(const struct bmc_flight_ctx *c, double t, double t_gas, double t_air)
 	       c->film_grest * (t - c->film_gt);
 }
 
-/* Inside a step (film_lin: the stages before its end) the quasi-steady film's balance is the
+/* Inside a step (inner: the stages before its end) the quasi-steady film's balance is the
  * linear model, not solved; only the gas's intake (B6) is evaluated, its gas properties to the
  * second order about the step start. The step's end solves the balance, so the embedded error
  * estimate sees what the model misses. */
@@ -485,7 +487,7 @@ heat_flows(struct bmc_flight_ctx *c, double t, const double *y, const struct sit
 	struct bmc_thermal_geom tg;
 	double i0, sin_elv, cap;
 
-	if (c->film_qs && c->film_lin) {
+	if (c->film_qs && c->inner) {
 		film_linear(c, t, y, s, fo, f, q, ax);
 		return;
 	}

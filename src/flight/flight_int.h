@@ -67,7 +67,9 @@ struct bmc_flight_ctx {
 	 * gtg, gta) moved by its sensitivities to the gas and the air (gkg, gka) and by the rest of
 	 * its rate (grest, K/s). */
 	double film_gb, film_gt, film_gtg, film_gta, film_gkg, film_gka, film_grest, film_gtau;
-	int film_lin;                /* the stages inside a step use that model (film_linear) */
+	/* The stages inside a step (2 to 6, not its end): the quasi-steady film from that model
+	 * (film_linear), and the aux's step-end quantities (tau, vz_qs) left out. */
+	int inner;
 	double film_gk, film_gpr;    /* the gas's conductivity and Prandtl number at the step start */
 	double film_ge;              /* the exponent of the gas's conductivity in T (the flight's gas) */
 	struct bmc_thermal_intake_model film_im; /* (B6) about the step start (the corrected model) */

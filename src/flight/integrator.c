@@ -7,7 +7,7 @@
  * (dynamics.c) and the step is set by accuracy: the ascent's steps reach max_step_s, the float's
  * (50-120 s) are held by vz and z, the underdamped vertical oscillation. Only the step's end
  * solves that film's balance; the stages inside take it from the step start's linear model
- * (film_lin), and the error estimate, which compares the end with them, holds the model to the
+ * (inner), and the error estimate, which compares the end with them, holds the model to the
  * tolerance. */
 #include "config.h"
 
@@ -137,7 +137,7 @@ bmc_flight_dp_step(struct bmc_flight_ctx *c, struct bmc_flight_step *st, double 
 	double s = 0, e;
 	int i;
 
-	c->film_lin = c->film_qs;
+	c->inner = 1;
 	for (i = 0; i < NSTATE; i++)
 		yt[i] = y[i] + h * A21 * f0[i];
 	if (bmc_flight_rhs(c, t + C2 * h, yt, k2, ax))
@@ -160,7 +160,7 @@ bmc_flight_dp_step(struct bmc_flight_ctx *c, struct bmc_flight_step *st, double 
 		goto fail;
 	for (i = 0; i < NSTATE; i++)
 		y1[i] = y[i] + h * (B1 * f0[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
-	c->film_lin = 0;
+	c->inner = 0;
 	if (bmc_flight_rhs(c, t + h, y1, f1, ax))
 		return -1;
 	if (c->film_qs && !c->descent && !c->kinematic)
@@ -174,7 +174,7 @@ bmc_flight_dp_step(struct bmc_flight_ctx *c, struct bmc_flight_step *st, double 
 	*err = sqrt(s / st->n_act);
 	return 0;
 fail:
-	c->film_lin = 0;
+	c->inner = 0;
 	return -1;
 }
 
