@@ -224,7 +224,7 @@ int
 bmc_flight_step_take(struct bmc_flight_ctx *c, struct bmc_flight_step *st, double tstop,
 		     struct bmc_flight_hit *hit, struct bmc_flight_result *res, char **cause)
 {
-	double max_step = c->m->flight.max_step_s, err, fac, hnew, lerr;
+	double max_step = c->m->flight.max_step_s, err, fac, hnew, le, lerr;
 
 	if (max_step > 0 && st->h > max_step)
 		st->h = max_step;
@@ -254,8 +254,9 @@ bmc_flight_step_take(struct bmc_flight_ctx *c, struct bmc_flight_step *st, doubl
 		}
 		return BMC_FLIGHT_RETRY;
 	}
-	lerr = log(err > 1e-4 ? err : 1e-4);
-	hnew = st->h * (err > 0 ? 0.9 * exp(0.04 * st->lerrold - 0.17 * log(err)) : 5.0);
+	le = err > 0 ? log(err) : 0.0;
+	lerr = err > 1e-4 ? le : log(1e-4);
+	hnew = st->h * (err > 0 ? 0.9 * exp(0.04 * st->lerrold - 0.17 * le) : 5.0);
 	if (hnew > 5 * st->h)
 		hnew = 5 * st->h;
 	if (st->reject_run > 0 && hnew > st->h)
