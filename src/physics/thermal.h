@@ -127,8 +127,8 @@ double bmc_thermal_gas_intake(const struct bmc_thermal_film *f, const struct bmc
 /* (B6) near a gas temperature t_s (the corrected model, whose internal group has the gas's own
  * viscosity): its group rho_gas^2 / (T mu^2) = p^2 / (R^2 T^3 mu(T)^2) as c0 p^2 (1 + c1 u + c2 u^2),
  * u = (T - t_s) / t_s, to the second order (the third is below 35 |u|^3 relative, 3.5e-5 for the
- * < 1% a step moves T, 1.2e-5 after the intake's cube root; tests/test_thermal). A step's stages evaluate it without the viscosity's
- * root and divisions. */
+ * < 1% a step moves T, 1.2e-5 after the intake's cube root; tests/test_thermal). A step's stages
+ * evaluate it without the viscosity's root and divisions. */
 struct bmc_thermal_intake_model {
 	double t_s, inv_t_s, c0, c1, c2, pr;
 };

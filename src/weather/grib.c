@@ -780,9 +780,9 @@ assemble(struct loader *L, struct bmc_grid **out, char **cause)
 		*dst = q->data;
 		q->data = NULL;
 	}
-	g->orog_max = 0.0;
-	for (size_t q = 0; g->orog != NULL && q < (size_t)g->nlat * g->nlon; q++)
-		if (g->orog[q] > g->orog_max || q == 0)
+	g->orog_max = g->orog != NULL ? g->orog[0] : 0.0;
+	for (size_t q = 1; g->orog != NULL && q < (size_t)g->nlat * g->nlon; q++)
+		if (g->orog[q] > g->orog_max)
 			g->orog_max = g->orog[q];
 	free(lev);
 	free(tim);
